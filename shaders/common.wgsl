@@ -18,6 +18,14 @@ fn to_local(li: u32, d: vec3f) -> vec3f {
     return vec3f(dot(d, lums[li].c0.xyz), dot(d, lums[li].c90.xyz), -dot(d, lums[li].nadir.xyz));
 }
 
+// One halving of the bracket (lo, hi) of xc on axis row `row` (a no-op once hi − lo ≤ 1).
+fn bracket_step(b: vec2u, row: i32, xc: f32) -> vec2u {
+    let mid = (b.x + b.y) / 2u;
+    let go = b.y - b.x > 1u;
+    let up = textureLoad(profile_axes, vec2i(i32(mid), row), 0).x <= xc;
+    return vec2u(select(b.x, mid, go && up), select(b.y, mid, go && !up));
+}
+
 // Interval index (x) and fraction (y, as bits) of a value on a profile axis of n nodes (row `row`
 // of the axes texture): arithmetic when the axis is equidistant (step > 0), else binary search
 // (src/gpu/profile.rs, ProfileLayer::bracket).
@@ -33,16 +41,26 @@ fn axis_bracket(row: i32, n: u32, start: f32, step: f32, x: f32) -> vec2f {
     let a0 = textureLoad(profile_axes, vec2i(0, row), 0).x;
     let an = textureLoad(profile_axes, vec2i(i32(n - 1u), row), 0).x;
     let xc = clamp(x, a0, an);
-    var lo = 0u;
-    var hi = n - 1u;
-    while (hi - lo > 1u) {
-        let mid = (lo + hi) / 2u;
-        if (textureLoad(profile_axes, vec2i(i32(mid), row), 0).x <= xc) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
+    // 13 halvings (⌈log₂ 8192⌉ covers every texture side the renderer accepts), unrolled: lavapipe
+    // caps every loop at 65535 iterations per invocation (gallivm's loop limit), which a search
+    // loop passes in `reference` after ~10⁴ lookups — later luminaires then read 0
+    // (examples/gpu_reference_order.rs reproduces it).
+    var b = vec2u(0u, n - 1u);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    b = bracket_step(b, row, xc);
+    let lo = b.x;
+    let hi = b.y;
     let al = textureLoad(profile_axes, vec2i(i32(lo), row), 0).x;
     let ah = textureLoad(profile_axes, vec2i(i32(hi), row), 0).x;
     return vec2f(f32(lo), clamp((xc - al) / (ah - al), 0.0, 1.0));
@@ -140,7 +158,26 @@ struct Query {
 var<private> clip: array<vec3f, 34>;
 
 // The light-plane guard (shading::guard_point): p moved along the nadir so that |h| ≥ ε; a point
-// exactly on the plane goes to the side its normal faces the plane from.
+// exactly on the plane goes to the side its normal faces the plane from. Returns (p', h'); n unit.
+fn guard_point(li: u32, point: vec3f, n: vec3f) -> vec4f {
+    let nadir = lums[li].nadir.xyz;
+    let eps = lums[li].centroid.w;
+    let h = dot(point - lums[li].pos.xyz, nadir);
+    if (abs(h) >= eps) {
+        return vec4f(point, h);
+    }
+    var side = 1.0;
+    if (h > 0.0) {
+        side = 1.0;
+    } else if (h < 0.0) {
+        side = -1.0;
+    } else if (dot(n, nadir) > 0.0) {
+        side = -1.0;
+    }
+    let h2 = side * eps;
+    return vec4f(point + nadir * (h2 - h), h2);
+}
+
 fn make_query(li: u32, point: vec3f, normal: vec3f) -> Query {
     var out: Query;
     out.valid = false;
@@ -151,23 +188,9 @@ fn make_query(li: u32, point: vec3f, normal: vec3f) -> Query {
     }
     let n = normal / nl;
     let nadir = lums[li].nadir.xyz;
-    let pos = lums[li].pos.xyz;
-    let eps = lums[li].centroid.w;
-    var p = point;
-    var h = dot(point - pos, nadir);
-    if (abs(h) < eps) {
-        var side = 1.0;
-        if (h > 0.0) {
-            side = 1.0;
-        } else if (h < 0.0) {
-            side = -1.0;
-        } else if (dot(n, nadir) > 0.0) {
-            side = -1.0;
-        }
-        let h2 = side * eps;
-        p = point + nadir * (h2 - h);
-        h = h2;
-    }
+    let g = guard_point(li, point, n);
+    let p = g.xyz;
+    let h = g.w;
     out.p = p;
     out.n = n;
     out.h = h;
@@ -222,10 +245,7 @@ fn closest_point_clip(m: u32, axis: vec3f, x: vec3f) -> vec3f {
     for (var i = 0u; i < m; i = i + 1u) {
         let a = clip[i];
         let b = clip[select(i + 1u, 0u, i + 1u == m)];
-        if (dot(cross(b - a, x - a), axis) < 0.0) {
-            inside = false;
-            break;
-        }
+        inside = inside && !(dot(cross(b - a, x - a), axis) < 0.0);
     }
     if (inside) {
         return x;
@@ -306,13 +326,18 @@ fn lambert_edge(a: vec3f, b: vec3f, n: vec3f) -> f32 {
 
 // A point light at x with scale·I(ω) (Query::point_light): scale·I(ω)·max(0, n·(x − p))/r / r².
 fn point_light(li: u32, qy: Query, x: vec3f, scale: f32) -> f32 {
-    let v = x - qy.p;
+    return point_light_at(li, qy.p, qy.n, x, scale);
+}
+
+// The same for a guarded point p and unit normal n without a full query (no horizon clipping).
+fn point_light_at(li: u32, p: vec3f, n: vec3f, x: vec3f, scale: f32) -> f32 {
+    let v = x - p;
     let r2 = dot(v, v);
     if (!(r2 > 0.0)) {
         return 0.0;
     }
     let r = sqrt(r2);
-    let cos_in = dot(qy.n, v) / r;
+    let cos_in = dot(n, v) / r;
     if (cos_in <= 0.0) {
         return 0.0;
     }

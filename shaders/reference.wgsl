@@ -68,41 +68,54 @@ fn ref_tri(q: vec3f, a: vec3f, b: vec3f) -> RefTri {
     return t;
 }
 
+// One exit, no early `return` (see the loops of method_illuminance): 0 where the node is degenerate
+// or below the horizon.
 fn ref_g(li: u32, qy: Query, t: RefTri, sq2: f32, s: f32, w: f32) -> f32 {
     let e = t.a + t.ab * s;
     let qe = e - t.q;
     let r2_edge = dot(qe, qe);
-    if (!(r2_edge > 0.0)) {
-        return 0.0;
+    var out = 0.0;
+    if (r2_edge > 0.0) {
+        let lambda = ln1p_f(r2_edge / sq2);
+        let rho2 = sq2 * expm1_f(w * lambda);
+        let frac = sqrt(clamp(rho2 / r2_edge, 0.0, 1.0));
+        let x = t.q + qe * frac;
+        let v = x - qy.p;
+        let r2 = dot(v, v);
+        if (r2 > 0.0) {
+            let r = sqrt(r2);
+            let cos_in = dot(qy.n, v) / r;
+            if (cos_in > 0.0) {
+                let i = intensity_towards(li, -v / r);
+                out = i * cos_in / r2 * t.two_area / r2_edge * (rho2 + sq2) * 0.5 * lambda;
+            }
+        }
     }
-    let lambda = ln1p_f(r2_edge / sq2);
-    let rho2 = sq2 * expm1_f(w * lambda);
-    let frac = sqrt(clamp(rho2 / r2_edge, 0.0, 1.0));
-    let x = t.q + qe * frac;
-    let v = x - qy.p;
-    let r2 = dot(v, v);
-    if (!(r2 > 0.0)) {
-        return 0.0;
-    }
-    let r = sqrt(r2);
-    let cos_in = dot(qy.n, v) / r;
-    if (cos_in <= 0.0) {
-        return 0.0;
-    }
-    let i = intensity_towards(li, -v / r);
-    return i * cos_in / r2 * t.two_area / r2_edge * (rho2 + sq2) * 0.5 * lambda;
+    return out;
 }
 
 fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f32 {
     let qy = make_query(li, p, n);
-    if (!qy.valid || qy.nclip == 0u) {
-        return 0.0;
-    }
     let pq = qy.p - qy.q;
     let sq2 = dot(pq, pq);
-    if (!(sq2 > 0.0)) {
-        return 0.0;
+    var e = 0.0;
+    if (qy.valid && qy.nclip > 0u && sq2 > 0.0) {
+        e = ref_sum(li, qy, sq2);
     }
+    return e;
+}
+
+// One row of the 4-point rule in w at edge parameter s (unrolled, see ref_sum).
+fn ref_row(li: u32, qy: Query, t: RefTri, sq2: f32, s: f32, w0: f32, w1: f32) -> f32 {
+    let d = w1 - w0;
+    return 0.1739274225687269 * ref_g(li, qy, t, sq2, s, w0 + d * 0.0694318442029737)
+        + 0.3260725774312731 * ref_g(li, qy, t, sq2, s, w0 + d * 0.3300094782075719)
+        + 0.3260725774312731 * ref_g(li, qy, t, sq2, s, w0 + d * 0.6699905217924281)
+        + 0.1739274225687269 * ref_g(li, qy, t, sq2, s, w0 + d * 0.9305681557970263);
+}
+
+// The panels' sum over the fan (method_illuminance's body; one exit).
+fn ref_sum(li: u32, qy: Query, sq2: f32) -> f32 {
     // 4-point Gauss–Legendre on [0, 1].
     var gx = array<f32, 4>(0.0694318442029737, 0.3300094782075719, 0.6699905217924281, 0.9305681557970263);
     var gw = array<f32, 4>(0.1739274225687269, 0.3260725774312731, 0.3260725774312731, 0.1739274225687269);
@@ -118,49 +131,41 @@ fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f
     let tol = fan_tol(li);
     let m = qy.nclip;
     var e = 0.0;
+    // (No `continue`/`break` in these loops: lavapipe (Mesa 22.3) lost lanes after divergent exits
+    // of loops nested this deep — the next luminaire then read 0; examples/gpu_reference_order.rs.)
     for (var ti = 0u; ti < m; ti = ti + 1u) {
-        if (!(fan_area2(qy.q, m, ti, nadir) > tol)) {
-            continue;
-        }
         let b = clip[select(ti + 1u, 0u, ti + 1u == m)];
         let t = ref_tri(qy.q, clip[ti], b);
-        if (!t.ok) {
-            continue;
-        }
-        // panels per direction from the triangle's angular extent seen from p
-        let dq = normalize_or_zero(qy.q - qy.p);
-        let da = normalize_or_zero(clip[ti] - qy.p);
-        let db = normalize_or_zero(b - qy.p);
-        let es = angle_between(da, db);
-        let ew = max(angle_between(dq, da), angle_between(dq, db));
-        let ns = clamp(u32(ceil(es / REF_PANEL_MAX_RAD)), REF_PANELS, REF_MAX_PANELS);
-        let nw = clamp(u32(ceil(ew / REF_PANEL_MAX_RAD)), REF_PANELS, REF_MAX_PANELS);
-        var et = 0.0;
-        for (var ps = 0u; ps <= ns; ps = ps + 1u) {
-            let s0 = clamp((f32(ps) - os) / f32(ns), 0.0, 1.0);
-            let s1 = clamp((f32(ps) + 1.0 - os) / f32(ns), 0.0, 1.0);
-            if (!(s1 > s0)) {
-                continue;
-            }
-            for (var pw = 0u; pw <= nw; pw = pw + 1u) {
-                let w0 = clamp((f32(pw) - ow) / f32(nw), 0.0, 1.0);
-                let w1 = clamp((f32(pw) + 1.0 - ow) / f32(nw), 0.0, 1.0);
-                if (!(w1 > w0)) {
-                    continue;
-                }
-                var acc = 0.0;
-                for (var i = 0u; i < 4u; i = i + 1u) {
-                    let s = s0 + (s1 - s0) * gx[i];
-                    var row = 0.0;
-                    for (var j = 0u; j < 4u; j = j + 1u) {
-                        row = row + gw[j] * ref_g(li, qy, t, sq2, s, w0 + (w1 - w0) * gx[j]);
+        if (fan_area2(qy.q, m, ti, nadir) > tol && t.ok) {
+            let dq = normalize_or_zero(qy.q - qy.p);
+            let da = normalize_or_zero(clip[ti] - qy.p);
+            let db = normalize_or_zero(b - qy.p);
+            let es = angle_between(da, db);
+            let ew = max(angle_between(dq, da), angle_between(dq, db));
+            let ns = clamp(u32(ceil(es / REF_PANEL_MAX_RAD)), REF_PANELS, REF_MAX_PANELS);
+            let nw = clamp(u32(ceil(ew / REF_PANEL_MAX_RAD)), REF_PANELS, REF_MAX_PANELS);
+            var et = 0.0;
+            for (var ps = 0u; ps <= ns; ps = ps + 1u) {
+                let s0 = clamp((f32(ps) - os) / f32(ns), 0.0, 1.0);
+                let s1 = clamp((f32(ps) + 1.0 - os) / f32(ns), 0.0, 1.0);
+                for (var pw = 0u; pw <= nw; pw = pw + 1u) {
+                    let w0 = clamp((f32(pw) - ow) / f32(nw), 0.0, 1.0);
+                    let w1 = clamp((f32(pw) + 1.0 - ow) / f32(nw), 0.0, 1.0);
+                    if (s1 > s0 && w1 > w0) {
+                        // the 4 × 4 product rule, unrolled: lavapipe caps every loop at 65535
+                        // iterations per invocation (gallivm's loop limit), and these inner loops
+                        // summed over panels, triangles and luminaires passed it in a 24-luminaire
+                        // room (the later luminaires then read 0; examples/gpu_reference_order.rs)
+                        let acc = gw[0] * ref_row(li, qy, t, sq2, s0 + (s1 - s0) * gx[0], w0, w1)
+                            + gw[1] * ref_row(li, qy, t, sq2, s0 + (s1 - s0) * gx[1], w0, w1)
+                            + gw[2] * ref_row(li, qy, t, sq2, s0 + (s1 - s0) * gx[2], w0, w1)
+                            + gw[3] * ref_row(li, qy, t, sq2, s0 + (s1 - s0) * gx[3], w0, w1);
+                        et = et + acc * (s1 - s0) * (w1 - w0);
                     }
-                    acc = acc + gw[i] * row;
                 }
-                et = et + acc * (s1 - s0) * (w1 - w0);
             }
+            e = e + et;
         }
-        e = e + et;
     }
     return e / lums[li].nadir.w;
 }

@@ -17,12 +17,15 @@ struct Frame {
 struct Lum {
     pos: vec4f,    // photometric centre; w = dimming
     nadir: vec4f,  // unit nadir; w = area of the polygon, m²
-    c0: vec4f,     // unit C0 (orthogonal to nadir); w = auto's k_point (shaders/auto.wgsl)
-    c90: vec4f,    // unit C90 = c0 × nadir; w = auto's k_cubature
+    c0: vec4f,     // unit C0 (orthogonal to nadir); w = largest intensity towards γ ≤ 90° (cd)
+    c90: vec4f,    // unit C90 = c0 × nadir; w = largest intensity towards γ ≥ 90° (cd)
     grid: vec4f,   // profile layer: c_start, c_step, g_start, g_step (degrees; step 0: not equidistant)
     info: vec4u,   // layer, nc (C planes), ng (γ samples), polygon vertex count
     extra: vec4f,  // x: last γ (degrees), y: max intensity (cd), z: polygon diameter (m), w: 1 if a rectangle
     centroid: vec4f, // area centroid of the polygon; w = light-plane guard ε (shading::plane_eps)
+    gauss_u: vec4f,  // auto's gauss4 node offsets α e₁, β e₂ (shading::auto::gauss_axes)
+    gauss_v: vec4f,
+    auto_k: array<vec4f, 12>, // auto's model: [(side·3 + bin)·2 + tier] = k(τ), τ = 1, 3, 10, 30 % (shading::auto::Model)
     verts: array<vec4f, 32>, // world polygon, convex, planar
 };
 

@@ -38,8 +38,6 @@ pub struct Luminaire {
     pub area_m2: f64,
     /// Odd but usable things found while building (e.g. a point luminous area replaced by a square).
     pub warnings: Vec<String>,
-    /// `auto`'s distance thresholds, measured on first use ([`crate::shading::auto::thresholds`]).
-    pub auto_thresholds: std::sync::OnceLock<crate::shading::auto::Thresholds>,
 }
 
 fn fmt_v(v: DVec3) -> String {
@@ -217,7 +215,7 @@ impl Luminaire {
                 turn.to_degrees()
             ));
         }
-        Ok(Luminaire { photometry, position, nadir, c0, c90, polygon: poly, area_m2: area, warnings, auto_thresholds: Default::default() })
+        Ok(Luminaire { photometry, position, nadir, c0, c90, polygon: poly, area_m2: area, warnings })
     }
 
     /// A world direction in the luminaire frame: x = c0, y = c90, z = −nadir (docs/conventions.md).

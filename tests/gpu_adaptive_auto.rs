@@ -101,18 +101,28 @@ fn auto_matches_cpu_and_culls() {
     let desk = glam::DVec3::new(2.1, 1.4, 0.75);
     let (e, used) = auto::illuminance_scene(&lums, desk, glam::DVec3::Z);
     assert!(used < lums.len(), "nothing culled at the desk ({used} of {})", lums.len());
-    let full: f64 = lums.iter().map(|(l, d)| d * shading::illuminance(Method::Auto, l, desk, glam::DVec3::Z)).sum();
-    assert!(e <= full && (full - e) <= auto::CULL_FRACTION * lums.len() as f64 * full, "culled {e} vs {full}");
+    // culling and the budget together stay within the tolerance of the near-field tier everywhere
+    // (4 cm under a luminaire that tier itself is the accuracy limit)
+    let full: f64 = lums.iter().map(|(l, d)| d * shading::illuminance(Method::CubatureAdaptive { levels: auto::NEAR_LEVELS }, l, desk, glam::DVec3::Z)).sum();
+    assert!((full - e).abs() <= auto::TOLERANCE * full, "auto {e} vs cubature-adaptive {full}");
     let mut chosen = std::collections::HashSet::new();
     for x in [2.1, 3.0, 5.0, 9.0, 20.0, 29.0] {
         for (l, _) in &lums {
-            chosen.insert(auto::choose(l, glam::DVec3::new(x, 1.4, 0.75)).label());
+            chosen.insert(auto::choose(l, glam::DVec3::new(x, 1.4, 0.75)).name());
         }
     }
-    // (cubature only where it is within 1 % and point is not as good: not for these smooth profiles)
-    assert!(chosen.contains("point") && chosen.contains("cubature-adaptive"), "auto chose only {chosen:?}");
+    assert!(chosen.contains("point") && chosen.contains("gauss4") && chosen.contains("cubature-adaptive"), "auto chose only {chosen:?}");
+    // the measured model: a looser τ never needs a larger distance; every tier reaches 30 % somewhere
     for (l, _) in &lums {
-        let t = auto::thresholds(l);
-        assert!(t.k_cubature <= t.k_point && t.k_point.is_finite(), "{t:?}");
+        let m = auto::model(l);
+        for (side, bins) in m.k.iter().enumerate() {
+            for bin in bins {
+                for tier in bin {
+                    assert!(tier.windows(2).all(|w| w[1] <= w[0]), "{m:?}");
+                    // the lit side is modelled (these test photometries send no light upwards)
+                    assert!(side == 1 || tier[3].is_finite(), "{m:?}");
+                }
+            }
+        }
     }
 }

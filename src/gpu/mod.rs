@@ -76,6 +76,11 @@ struct LumU {
     info: [u32; 4],
     extra: [f32; 4],
     centroid: [f32; 4],
+    /// `auto`'s gauss4 node offsets and error model (shaders/auto.wgsl); filled only while the
+    /// method is `auto` ([`Renderer::fill_auto`]), zero otherwise.
+    gauss_u: [f32; 4],
+    gauss_v: [f32; 4],
+    auto_k: [[f32; 4]; 12],
     verts: [[f32; 4]; MAX_VERTS],
 }
 
@@ -155,6 +160,12 @@ pub struct Renderer {
     width: u32,
     height: u32,
     n_lums: u32,
+    /// The uploaded luminaire records and their luminaires, kept so that `auto`'s fields can be
+    /// filled when that method is selected (its per-luminaire model costs a few hundred reference
+    /// evaluations, measured on first use).
+    lum_data: Vec<LumU>,
+    lum_src: Vec<Luminaire>,
+    auto_filled: bool,
     n_tris: u32,
     camera: Camera,
     method: Method,
@@ -294,6 +305,9 @@ impl Renderer {
             width: 1,
             height: 1,
             n_lums: 0,
+            lum_data: Vec::new(),
+            lum_src: Vec::new(),
+            auto_filled: false,
             n_tris: 0,
             camera: Camera { position: glam::DVec3::new(0.0, 0.0, 1.0), target: glam::DVec3::new(1.0, 0.0, 1.0), up: glam::DVec3::Z, fov_y_deg: 60.0 },
             method: Method::Cubature,
@@ -452,8 +466,10 @@ impl Renderer {
         }
         for l in &only {
             let p = &l.photometry;
-            if (p.c_angles.len() + 1) as u32 > lim.max_texture_dimension_2d || p.gamma_angles.len() as u32 > lim.max_texture_dimension_2d {
-                return Err(format!("{}: a {} x {} intensity table exceeds this device's texture size {}", p.luminaire, p.c_angles.len(), p.gamma_angles.len(), lim.max_texture_dimension_2d));
+            // (8192: the axis search in shaders/common.wgsl halves the bracket 13 times)
+            let side = lim.max_texture_dimension_2d.min(8192);
+            if (p.c_angles.len() + 1) as u32 > side || p.gamma_angles.len() as u32 > side {
+                return Err(format!("{}: a {} x {} intensity table exceeds the {side} angles per axis this device and renderer take", p.luminaire, p.c_angles.len(), p.gamma_angles.len()));
             }
         }
         let (grids, view, axes_view) = Self::make_profiles(&self.device, &self.queue, &only);
@@ -466,13 +482,16 @@ impl Renderer {
             data.push(LumU {
                 pos: v4(l.position, *d as f32),
                 nadir: v4(l.nadir, l.area_m2 as f32),
-                // w: `auto`'s thresholds k_point, k_cubature (shaders/auto.wgsl), 1e30 for never
-                c0: v4(l.c0, crate::shading::auto::thresholds(l).k_point.min(1e30) as f32),
-                c90: v4(l.c90, crate::shading::auto::thresholds(l).k_cubature.min(1e30) as f32),
+                // w: the largest intensity towards the lower / upper hemisphere (auto's bound)
+                c0: v4(l.c0, l.photometry.max_cd_down_up().0 as f32),
+                c90: v4(l.c90, l.photometry.max_cd_down_up().1 as f32),
                 grid: [g.c_start, g.c_step, g.g_start, g.g_step],
                 info: [*layer, g.nc, g.ng, l.polygon.len() as u32],
                 extra: [g.g_end, l.photometry.max_cd() as f32, l.diameter() as f32, is_rectangle(&l.polygon) as u32 as f32],
                 centroid: v4(l.centroid(), crate::shading::plane_eps(l) as f32),
+                gauss_u: [0.0; 4],
+                gauss_v: [0.0; 4],
+                auto_k: [[0.0; 4]; 12],
                 verts,
             });
         }
@@ -485,6 +504,12 @@ impl Renderer {
             mapped_at_creation: false,
         });
         self.queue.write_buffer(&self.lum_buf, 0, &bytes);
+        self.lum_data = data;
+        self.lum_src = only;
+        self.auto_filled = false;
+        if self.method == Method::Auto {
+            self.fill_auto();
+        }
         self.profile_view = view;
         self.axes_view = axes_view;
         self.reset();
@@ -512,6 +537,31 @@ impl Renderer {
             self.method = m;
             self.frames = 0;
         }
+        if m == Method::Auto && !self.auto_filled {
+            self.fill_auto();
+        }
+    }
+
+    /// Writes `auto`'s per-luminaire fields (gauss4 axes, error model; shading::auto) into the
+    /// luminaire buffer.
+    fn fill_auto(&mut self) {
+        for (u, l) in self.lum_data.iter_mut().zip(&self.lum_src) {
+            let (a, b) = crate::shading::auto::gauss_axes(l);
+            u.gauss_u = v4(a, 0.0);
+            u.gauss_v = v4(b, 0.0);
+            let m = crate::shading::auto::model(l);
+            for side in 0..2 {
+                for bin in 0..3 {
+                    for tier in 0..2 {
+                        u.auto_k[(side * 3 + bin) * 2 + tier] = m.k[side][bin][tier].map(|k| k.min(1e30) as f32);
+                    }
+                }
+            }
+        }
+        if !self.lum_data.is_empty() {
+            self.queue.write_buffer(&self.lum_buf, 0, bytemuck::cast_slice(&self.lum_data));
+        }
+        self.auto_filled = true;
     }
 
     /// Resizes the pixel buffers (W × H pixels); clears everything.

@@ -76,13 +76,12 @@ pub fn is_progressive(m: Method) -> bool {
 pub fn compose(m: Method) -> Result<String, String> {
     let (_, src, variant) = method_source(m).ok_or_else(|| format!("method '{}' has no WGSL twin yet", m.name()))?;
     if m == Method::Auto {
-        // auto.wgsl dispatches to three methods: their files with `method_illuminance` renamed
-        // (variant 1 = cubature's Eq. 10 and cubature-adaptive's one level).
+        // auto.wgsl dispatches to two methods (and its own gauss4): their files with
+        // `method_illuminance` renamed (variant 1 = cubature-adaptive's one level).
         let ren = |src: &str, to: &str| src.replace("fn method_illuminance(", &format!("fn {to}("));
         return Ok(format!(
-            "{TYPES}\n{COMMON}\nconst METHOD_VARIANT: u32 = {variant}u;\n{}\n{}\n{}\n{src}\n{ILLUM_MAIN}",
+            "{TYPES}\n{COMMON}\nconst METHOD_VARIANT: u32 = {variant}u;\n{}\n{}\n{src}\n{ILLUM_MAIN}",
             ren(POINT, "point_illuminance"),
-            ren(CUBATURE, "cubature_illuminance"),
             ren(CUBATURE_ADAPTIVE, "adaptive_illuminance")
         ));
     }

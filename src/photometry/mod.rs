@@ -331,6 +331,30 @@ impl Photometry {
         self.candela.iter().copied().fold(0.0, f64::max)
     }
 
+    /// The largest intensity (cd) that the lookup can return towards the lower hemisphere (γ ≤ 90°)
+    /// and towards the upper one (γ ≥ 90°): the maxima over the γ nodes that bracket each range (the
+    /// bilinear lookup never exceeds its bracketing nodes). Bounds for culling (shading::auto).
+    pub fn max_cd_down_up(&self) -> (f64, f64) {
+        let ng = self.gamma_angles.len();
+        if ng == 0 {
+            return (0.0, 0.0);
+        }
+        let first_ge = self.gamma_angles.iter().position(|g| *g >= 90.0).unwrap_or(ng - 1);
+        let last_le = self.gamma_angles.iter().rposition(|g| *g <= 90.0).unwrap_or(0);
+        let (mut down, mut up) = (0.0f64, 0.0f64);
+        for row in self.candela.chunks(ng) {
+            for (gi, v) in row.iter().enumerate() {
+                if gi <= first_ge {
+                    down = down.max(*v);
+                }
+                if gi >= last_le {
+                    up = up.max(*v);
+                }
+            }
+        }
+        (down, up)
+    }
+
     /// Luminous flux integrated from the intensities by zonal sums (CIE 190 / Photometric Toolbox):
     /// each table value stands for the zone around it — γ from midpoint to midpoint (the ends of the
     /// stored range close it), C from midpoint to midpoint around the circle — and

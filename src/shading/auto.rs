@@ -1,160 +1,368 @@
-//! `auto`: model no more than a scene needs (issue 6, item 3). Per luminaire and shading point, the
-//! cheapest method whose error there is within the tolerance; per point, luminaires whose bounded
-//! contribution cannot matter are skipped.
+//! `auto`: model no more than a scene needs (issue 6, item 3). Per pixel, a point-light pre-pass over
+//! every luminaire gives each one's share of the pixel's illuminance; a luminaire is then refined only
+//! as far as its share of the error budget requires, by the cheapest of three tiers that its own
+//! measured error model says is accurate enough there.
 //!
-//! # Choice of method
-//! With k = |p − c|/s (c the polygon's centroid, s its diameter):
-//!   k ≥ k_point → `point`;  else k ≥ k_cub → `cubature` (Eq. 10);  else `cubature-adaptive` (1 level).
-//! The thresholds are the luminaire's own, measured once per luminaire ([`thresholds`], cached in the
-//! luminaire): the stability sweeps (`polylight bench`, docs/benchmarks.md) show that they depend on the
-//! profile far more than on the geometry — a Lambertian panel is served by a point light within 1 %
-//! from 5 × its size on, a narrow spot's beam edge needs 30 × or more — so one global k would be
-//! either wrong for spots or wasteful for diffuse panels. The self-test: at k on a log grid from 1 to
-//! 100 and at 8 directions (elevations 5°, 30°, 60°, 85° below the light plane in the C0 and C90
-//! planes — not 90°: exactly at the nadir a table whose γ = 0 values differ between C planes has no
-//! single value, and a point light picks one — and the same above it for a luminaire with upward light), normal facing the centre, compare
-//! `point` and `cubature` with `cubature-adaptive:2`, the most accurate of the fast methods (within
-//! 1 % of `reference` from 6 × size on for every sweep luminaire), over the lit directions (E > 1 % of
-//! the largest at that k). k_M is the smallest grid k from which on M stays within [`TOLERANCE`] of it
-//! — or no worse than `cubature` is (so `auto` never does worse than `cubature` at a point it hands
-//! to the point light); ∞ when neither ever holds. 104 evaluations per method, once per luminaire.
+//! # Tiers
+//! 1. `point` (one profile lookup): E = I(ω)·cos θ_in/d² from the centre ([`super::point`]).
+//! 2. `gauss4` (four lookups): the area integral E = (1/A)∫ I(ω_x) cos θ_in / r² dA by a four-node rule
+//!    with equal weights ¼ at x = c ± α e₁ ± β e₂, where c is the polygon's centroid, e₁, e₂ the principal
+//!    axes of its second moment of area and α², β² the principal second moments per area (I₁/A, I₂/A).
+//!    The rule integrates 1, x, y, x², xy, y² exactly over any polygon and every cubic too over a
+//!    centrally symmetric one (rectangles, regular polygons): for a rectangle it is the 2 × 2
+//!    Gauss–Legendre product rule (nodes at ±h/√3). Its error falls as (size/d)⁴, the point's as
+//!    (size/d)²: against `reference` (examples/auto_lod.rs, CURVES=1), two office profiles at
+//!    k = d/size = 1.5 give RMS errors of 0.3 % (gauss4) vs 7 % (point) and 0.4–1.2 % for
+//!    `cubature-adaptive` — better than the near-field methods from k ≈ 1.5 on, at a third of the cost.
+//! 3. `cubature-adaptive` (one level) for the near field, where no point rule holds.
+//!
+//! # The error model (per luminaire, measured)
+//! [`measure_model`] evaluates `point` and `gauss4` against `reference` (to 10⁻³) at k on a log grid
+//! from 1 to 64 and at 9 directions in each of three elevation bins (0–20°, 20–50°, 50–90° from the
+//! light plane), on each side of the light plane that receives light, normal facing the centre. For
+//! τ ∈ [`TAUS`] it records k_M(τ, bin): the smallest grid k from which on M's RMS relative error over
+//! the bin's lit directions (E > 1 % of the largest) stays within τ (∞ when it never does). It depends
+//! on the profile and the polygon's shape, not the pose, and is cached per (photometry, shape).
+//!
+//! # The budget (per pixel)
+//! With eᵢ the point estimates (dimming included), E = Σ eᵢ and n the number of luminaires with eᵢ > 0,
+//! luminaire i may err by aᵢ = tol · E / (eᵢ √n) of its own value: the errors of different luminaires
+//! have independent signs, so n errors of tol·E/√n each add up to an RMS of tol·E. The tier used is
+//! the first of point, gauss4 whose k_M(τ) ≤ k for the largest τ ∈ TAUS not above aᵢ (the smallest τ
+//! when aᵢ is below it), else the near-field tier. A luminaire whose centre is below the horizon or sends
+//! nothing towards p (eᵢ = 0) may still light p with the rest of its polygon: it gets the near-field
+//! tier unless its bound (below) is under the allowance tol·E/√n.
 //!
 //! # Culling (scenes with many luminaires)
-//! A luminaire cannot give more than B = dimming · I_max / d² at p, d = |p − c| − s (every
-//! direction carries at most I_max; the centroid c lies inside the convex polygon, so every point of
-//! it is within the diameter s of c and at least d from p; cos θ_in ≤ 1). [`illuminance_scene`] visits the luminaires in the given order and skips
-//! one whose B is below [`CULL_FRACTION`] of the illuminance summed so far, so the culled light is at
-//! most n·CULL_FRACTION of the result (n luminaires) — 0.5 % for 25 luminaires at 2e-4. The WGSL
-//! twin (`shaders/auto.wgsl`) does the same per pixel in the same order.
-use super::{Method, Query, cubature, cubature_adaptive, point};
+//! A luminaire cannot give more than B = dimming · I_max / d² at p, d = |p − c| − s (every direction
+//! carries at most I_max — the largest intensity towards p's side of the light plane, [`bound`];
+//! every polygon point is within the diameter s of the centroid c; cos θ_in ≤ 1).
+//! The pre-pass visits the luminaires in order and skips one whose B is below [`CULL_FRACTION`] of the
+//! illuminance summed so far (so the culled light is at most n·CULL_FRACTION of the result).
+//! The WGSL twin (`shaders/auto.wgsl`) runs the same two passes per pixel.
+use super::{Query, cubature_adaptive, point, reference};
+use crate::photometry::Photometry;
 use crate::luminaire::Luminaire;
 use glam::DVec3;
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, OnceLock, Weak};
 
-/// Relative error the method choice aims at.
+/// The pixel's relative RMS error the budget aims at (the default tolerance).
 pub const TOLERANCE: f64 = 0.01;
 /// Fraction of the illuminance so far below which a luminaire's bound culls it.
 pub const CULL_FRACTION: f64 = 2e-4;
-/// Levels of the near-field method.
+/// Levels of the near-field tier.
 pub const NEAR_LEVELS: u32 = 1;
+/// The error levels of the model.
+pub const TAUS: [f64; 4] = [0.01, 0.03, 0.1, 0.3];
+/// Upper elevation bounds (degrees from the light plane) of the model's bins.
+pub const BINS_DEG: [f64; 3] = [20.0, 50.0, 90.0];
 
-/// A luminaire's distance thresholds (× its size) for `point` and `cubature`.
+/// A luminaire's measured error model: `k[side][bin][tier][tau]` = the distance (× size) from which
+/// tier (0 point, 1 gauss4) stays within TAUS[tau] in that elevation bin on that side of the light
+/// plane (0 the nadir side, 1 the other); ∞ for never.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Thresholds {
-    pub k_point: f64,
-    pub k_cubature: f64,
+pub struct Model {
+    pub k: [[[[f64; 4]; 2]; 3]; 2],
 }
 
-/// The grid of the self-test: 1 to 100 × size, 13 values (log).
+/// The tier `auto` uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Tier {
+    Point,
+    Gauss4,
+    Near,
+}
+
+impl Tier {
+    pub fn name(&self) -> &'static str {
+        match self {
+            Tier::Point => "point",
+            Tier::Gauss4 => "gauss4",
+            Tier::Near => "cubature-adaptive",
+        }
+    }
+}
+
+/// The gauss4 node offsets from the centroid: (α e₁, β e₂) (module comment).
+pub fn gauss_axes(lum: &Luminaire) -> (DVec3, DVec3) {
+    let c = lum.centroid();
+    let poly = &lum.polygon;
+    let m = poly.len();
+    // Second moments about the centroid in the (c0, c90) frame, by the shoelace-type sums over the
+    // edges (e.g. Steger, "On the calculation of arbitrary moments of polygons", 1996).
+    let (mut a, mut ixx, mut iyy, mut ixy) = (0.0, 0.0, 0.0, 0.0);
+    for i in 0..m {
+        let p0 = poly[i] - c;
+        let p1 = poly[(i + 1) % m] - c;
+        let (x0, y0, x1, y1) = (p0.dot(lum.c0), p0.dot(lum.c90), p1.dot(lum.c0), p1.dot(lum.c90));
+        let cr = x0 * y1 - x1 * y0;
+        a += cr / 2.0;
+        ixx += cr * (x0 * x0 + x0 * x1 + x1 * x1) / 12.0;
+        iyy += cr * (y0 * y0 + y0 * y1 + y1 * y1) / 12.0;
+        ixy += cr * (x0 * y1 + 2.0 * x0 * y0 + 2.0 * x1 * y1 + x1 * y0) / 24.0;
+    }
+    if !(a.abs() > 0.0) {
+        return (DVec3::ZERO, DVec3::ZERO);
+    }
+    let (ixx, iyy, ixy) = (ixx / a, iyy / a, ixy / a);
+    let th = 0.5 * (2.0 * ixy).atan2(ixx - iyy);
+    let (s, co) = th.sin_cos();
+    let e1 = lum.c0 * co + lum.c90 * s;
+    let e2 = lum.c90 * co - lum.c0 * s;
+    let l1 = ixx * co * co + 2.0 * ixy * s * co + iyy * s * s;
+    let l2 = ixx * s * s - 2.0 * ixy * s * co + iyy * co * co;
+    (e1 * l1.max(0.0).sqrt(), e2 * l2.max(0.0).sqrt())
+}
+
+/// The four-node rule (module comment, tier 2) at a prepared query.
+pub fn gauss4(q: &Query) -> f64 {
+    let (u, v) = gauss_axes(q.lum);
+    let c = q.lum.centroid();
+    q.point_light(c + u + v, 0.25) + q.point_light(c + u - v, 0.25) + q.point_light(c - u + v, 0.25) + q.point_light(c - u - v, 0.25)
+}
+
 fn k_grid() -> Vec<f64> {
-    (0..13).map(|i| 10f64.powf(2.0 * i as f64 / 12.0)).collect()
+    (0..13).map(|i| 64f64.powf(i as f64 / 12.0)).collect()
 }
 
-/// Measures a luminaire's thresholds (module comment). Deterministic.
-pub fn measure_thresholds(lum: &Luminaire) -> Thresholds {
+/// Measures a luminaire's error model (module comment). Deterministic; a few hundred `reference`
+/// evaluations.
+pub fn measure_model(lum: &Luminaire) -> Model {
     let ks = k_grid();
     let s = lum.diameter();
     let c = lum.centroid();
-    let up = lum.photometry.downward_fraction() < 0.99;
-    let mut dirs = Vec::new();
-    for side in if up { vec![1.0, -1.0] } else { vec![1.0] } {
-        for a in [5.0f64, 30.0, 60.0, 85.0] {
-            for phi in [0.0f64, 90.0] {
-                let (sa, ca) = a.to_radians().sin_cos();
-                let (sp, cp) = phi.to_radians().sin_cos();
-                dirs.push((lum.c0 * cp + lum.c90 * sp) * ca + lum.nadir * (side * sa));
+    let (down, up) = lum.photometry.max_cd_down_up();
+    let mut model = Model { k: [[[[f64::INFINITY; 4]; 2]; 3]; 2] };
+    for (side, sign) in [(0usize, 1.0f64), (1, -1.0)] {
+        if !([down, up][side] > 0.0) {
+            // no light on this side: nothing to model (the bound culls it; the near tier otherwise)
+            continue;
+        }
+        let mut lo = 0.0;
+        for (bi, hi) in BINS_DEG.iter().enumerate() {
+            let mut dirs = Vec::new();
+            for el in [lo + 0.15 * (hi - lo), 0.5 * (lo + hi), hi - 0.15 * (hi - lo)] {
+                for phi in [0.0f64, 45.0, 90.0] {
+                    let (sa, ca) = f64::to_radians(el).sin_cos();
+                    let (sp, cp) = phi.to_radians().sin_cos();
+                    dirs.push((lum.c0 * cp + lum.c90 * sp) * ca + lum.nadir * (sign * sa));
+                }
             }
+            // rms[k][tier]
+            let mut rms = Vec::with_capacity(ks.len());
+            for &k in &ks {
+                let mut v = Vec::with_capacity(dirs.len());
+                for d in &dirs {
+                    let Some(q) = Query::new(lum, c + *d * (k * s), -*d) else { continue };
+                    let t = super::sanitize(reference::eval_with(&q, 1e-3, 400).0);
+                    v.push((t, super::sanitize(point::eval(&q)), super::sanitize(gauss4(&q))));
+                }
+                let tmax = v.iter().map(|x| x.0).fold(0.0, f64::max);
+                let lit: Vec<_> = v.iter().filter(|x| x.0 > 0.01 * tmax).collect();
+                let r = |f: &dyn Fn(&(f64, f64, f64)) -> f64| {
+                    if lit.is_empty() {
+                        0.0
+                    } else {
+                        (lit.iter().map(|x| ((f(x) - x.0) / x.0).powi(2)).sum::<f64>() / lit.len() as f64).sqrt()
+                    }
+                };
+                rms.push([r(&|x| x.1), r(&|x| x.2)]);
+            }
+            for tier in 0..2 {
+                for (ti, tau) in TAUS.iter().enumerate() {
+                    model.k[side][bi][tier][ti] = match rms.iter().rposition(|e| !(e[tier] <= *tau)) {
+                        None => ks[0],
+                        Some(i) if i + 1 < ks.len() => ks[i + 1],
+                        Some(_) => f64::INFINITY,
+                    };
+                }
+            }
+            lo = *hi;
         }
     }
-    // per k: (point ok, cubature ok)
-    let mut ok = Vec::with_capacity(ks.len());
-    for &k in &ks {
-        let mut vals = Vec::with_capacity(dirs.len());
-        for d in &dirs {
-            let p = c + *d * (k * s);
-            let n = -*d;
-            let Some(q) = Query::new(lum, p, n) else { continue };
-            let truth = super::sanitize(cubature_adaptive::eval(&q, 2));
-            let pt = super::sanitize(point::eval(&q));
-            let cb = super::sanitize(cubature::eval(&q, cubature::Weighting::Eq10));
-            vals.push((truth, pt, cb));
-        }
-        let tmax = vals.iter().map(|v| v.0).fold(0.0, f64::max);
-        let (mut p_ok, mut c_ok) = (true, true);
-        for (t, pt, cb) in vals {
-            if !(t > 0.01 * tmax) {
-                continue;
-            }
-            let (ep, ec) = ((pt - t).abs() / t, (cb - t).abs() / t);
-            p_ok &= ep <= TOLERANCE || ep <= ec;
-            c_ok &= ec <= TOLERANCE;
-        }
-        ok.push((p_ok, c_ok));
+    model
+}
+
+/// The luminaire's model, measured on first use of its (photometry, polygon shape) and cached.
+pub fn model(lum: &Luminaire) -> Model {
+    type Cache = HashMap<Vec<u64>, (Weak<Photometry>, Model)>;
+    static CACHE: OnceLock<Mutex<Cache>> = OnceLock::new();
+    // Key: the photometry's identity and the polygon in the luminaire frame (pose-free).
+    let c = lum.position;
+    let mut key = vec![Arc::as_ptr(&lum.photometry) as usize as u64];
+    for v in &lum.polygon {
+        let d = *v - c;
+        key.extend([d.dot(lum.c0).to_bits(), d.dot(lum.c90).to_bits(), d.dot(lum.nadir).to_bits()]);
     }
-    let from = |f: &dyn Fn(&(bool, bool)) -> bool| -> f64 {
-        match ok.iter().rposition(|o| !f(o)) {
-            None => ks[0],
-            Some(i) if i + 1 < ks.len() => ks[i + 1],
-            Some(_) => f64::INFINITY,
-        }
-    };
-    let k_point = from(&|o| o.0);
-    let k_cubature = from(&|o| o.1).min(k_point);
-    Thresholds { k_point, k_cubature }
+    let cache = CACHE.get_or_init(|| Mutex::new(HashMap::new()));
+    // (the Weak guards against a freed photometry whose address a new one reuses)
+    let hit = cache.lock().ok().and_then(|c| c.get(&key).and_then(|(w, m)| w.upgrade().filter(|a| Arc::ptr_eq(a, &lum.photometry)).map(|_| *m)));
+    if let Some(m) = hit {
+        return m;
+    }
+    let m = measure_model(lum);
+    if let Ok(mut c) = cache.lock() {
+        c.retain(|_, (w, _)| w.strong_count() > 0);
+        c.insert(key, (Arc::downgrade(&lum.photometry), m));
+    }
+    m
 }
 
-/// The luminaire's thresholds, measured on first use and kept in the luminaire.
-pub fn thresholds(lum: &Luminaire) -> Thresholds {
-    *lum.auto_thresholds.get_or_init(|| measure_thresholds(lum))
+/// The side of the light plane (0 nadir side, 1 the other) and elevation bin (index into
+/// [`BINS_DEG`]) of p.
+pub fn bin(lum: &Luminaire, p: DVec3) -> (usize, usize) {
+    let d = p - lum.centroid();
+    let l = d.length();
+    let h = d.dot(lum.nadir);
+    let el = if l > 0.0 { (h.abs() / l).clamp(0.0, 1.0).asin().to_degrees() } else { 90.0 };
+    (if h >= 0.0 { 0 } else { 1 }, BINS_DEG.iter().position(|b| el < *b).unwrap_or(BINS_DEG.len() - 1))
 }
 
-/// The method `auto` uses for this luminaire at p.
-pub fn choose(lum: &Luminaire, p: DVec3) -> Method {
-    let t = thresholds(lum);
+/// The tier for a luminaire at p allowed the relative error `allowed` of its own value.
+pub fn tier(lum: &Luminaire, p: DVec3, allowed: f64) -> Tier {
+    let m = model(lum);
     let k = (p - lum.centroid()).length() / lum.diameter();
-    if k >= t.k_point {
-        Method::Point
-    } else if k >= t.k_cubature {
-        Method::Cubature
+    let (side, b) = bin(lum, p);
+    let ti = TAUS.iter().rposition(|t| *t <= allowed).unwrap_or(0);
+    if k >= m.k[side][b][0][ti] {
+        Tier::Point
+    } else if k >= m.k[side][b][1][ti] {
+        Tier::Gauss4
     } else {
-        Method::CubatureAdaptive { levels: NEAR_LEVELS }
+        Tier::Near
     }
 }
 
-/// `auto` for one luminaire (no culling: there is nothing to compare the bound with).
-pub fn eval(q: &Query) -> f64 {
-    let t = thresholds(q.lum);
-    let k = (q.p - q.lum.centroid()).length() / q.lum.diameter();
-    if k >= t.k_point {
-        point::eval(q)
-    } else if k >= t.k_cubature {
-        cubature::eval(q, cubature::Weighting::Eq10)
-    } else {
-        cubature_adaptive::eval(q, NEAR_LEVELS)
+/// The tier for a single luminaire at the default tolerance (n = 1: allowed = tol).
+pub fn choose(lum: &Luminaire, p: DVec3) -> Tier {
+    tier(lum, p, TOLERANCE)
+}
+
+fn eval_tier(t: Tier, q: &Query) -> f64 {
+    match t {
+        Tier::Point => point::eval(q),
+        Tier::Gauss4 => gauss4(q),
+        Tier::Near => cubature_adaptive::eval(q, NEAR_LEVELS),
     }
+}
+
+/// `auto` for one luminaire: n = 1, so it may err by the tolerance of its own value.
+pub fn eval(q: &Query) -> f64 {
+    let e = super::sanitize(point::eval(q));
+    if !(e > 0.0) {
+        return cubature_adaptive::eval(q, NEAR_LEVELS);
+    }
+    let t = tier(q.lum, q.p, TOLERANCE);
+    if t == Tier::Point { e } else { eval_tier(t, q) }
 }
 
 /// The bound dimming · I_max / d² (lx) of a luminaire's illuminance at p, with d = |p − c| − s
-/// (module comment); ∞ closer than that.
+/// (module comment); ∞ closer than that. I_max is the largest intensity towards p's side of the light
+/// plane: every ray from the planar polygon to p leaves on that side (γ < 90° on the nadir side).
+/// So a downlight bounds the ceiling above it by 0 at any distance.
 pub fn bound(lum: &Luminaire, dimming: f64, p: DVec3) -> f64 {
+    let (down, up) = lum.photometry.max_cd_down_up();
+    let h = (p - lum.position).dot(lum.nadir);
+    let imax = if h > 0.0 { down } else if h < 0.0 { up } else { down.max(up) };
+    if !(imax > 0.0) {
+        return 0.0;
+    }
     let d = (p - lum.centroid()).length() - lum.diameter();
-    if d > 0.0 { dimming * lum.photometry.max_cd() / (d * d) } else { f64::INFINITY }
+    if d > 0.0 { dimming * imax / (d * d) } else { f64::INFINITY }
 }
 
-/// `auto` over a whole scene at one point: Σ dimming · E over the luminaires, in order, each by its
-/// chosen method, skipping those whose bound is below [`CULL_FRACTION`] of the sum so far. Returns
+/// Per-pixel statistics of [`illuminance_scene`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Stats {
+    /// Luminaires evaluated (not culled).
+    pub used: usize,
+    pub point: usize,
+    pub gauss4: usize,
+    pub near: usize,
+}
+
+/// `auto` over a whole scene at one point, at the default tolerance (module comment). Returns
 /// (E, luminaires evaluated).
 pub fn illuminance_scene(lums: &[(&Luminaire, f64)], point: DVec3, normal: DVec3) -> (f64, usize) {
-    let mut e = 0.0;
-    let mut used = 0;
-    for (lum, dim) in lums {
-        if !(*dim > 0.0) {
-            continue;
-        }
-        if e > 0.0 && bound(lum, *dim, point) < CULL_FRACTION * e {
-            continue;
-        }
-        used += 1;
-        e += dim * super::illuminance(Method::Auto, lum, point, normal);
+    let (e, s) = illuminance_scene_tol(lums, point, normal, TOLERANCE);
+    (e, s.used)
+}
+
+/// [`illuminance_scene`] at tolerance `tol`, with the tiers it used.
+pub fn illuminance_scene_tol(lums: &[(&Luminaire, f64)], point: DVec3, normal: DVec3, tol: f64) -> (f64, Stats) {
+    let mut st = Stats::default();
+    if !point.is_finite() || !normal.is_finite() || !(normal.length() > 0.0) {
+        return (0.0, st);
     }
-    (e, used)
+    // pass 1: point estimates, culling by the bound against the running sum
+    let mut pre: Vec<Option<f64>> = Vec::with_capacity(lums.len());
+    let mut sum = 0.0;
+    for (lum, dim) in lums {
+        if !(*dim > 0.0) || (sum > 0.0 && bound(lum, *dim, point) < CULL_FRACTION * sum) {
+            pre.push(None);
+            continue;
+        }
+        let (p, _) = super::guard_point(lum, point, normal.normalize());
+        let q = PointQuery { lum, p, n: normal.normalize() };
+        let e = dim * super::sanitize(q.point());
+        sum += e;
+        pre.push(Some(e));
+    }
+    let n_lit = pre.iter().filter(|e| e.is_some_and(|e| e > 0.0)).count().max(1) as f64;
+    let allowance = tol * sum / n_lit.sqrt();
+    // pass 2: refine where the budget needs it
+    let mut e = 0.0;
+    for ((lum, dim), pe) in lums.iter().zip(&pre) {
+        let Some(ei) = *pe else { continue };
+        st.used += 1;
+        let t = if ei > 0.0 {
+            tier(lum, point, allowance / ei)
+        } else if bound(lum, *dim, point) <= allowance {
+            Tier::Point
+        } else {
+            Tier::Near
+        };
+        match t {
+            Tier::Point => {
+                st.point += 1;
+                e += ei;
+            }
+            other => {
+                if other == Tier::Gauss4 {
+                    st.gauss4 += 1;
+                } else {
+                    st.near += 1;
+                }
+                if let Some(q) = Query::new(lum, point, normal) {
+                    e += dim * super::sanitize(eval_tier(other, &q));
+                }
+            }
+        }
+    }
+    (e, st)
+}
+
+/// The pre-pass's point light: the guarded point and normal only (no horizon clipping), so that it
+/// costs one lookup; equal to [`point::eval`] of the full query.
+struct PointQuery<'a> {
+    lum: &'a Luminaire,
+    p: DVec3,
+    n: DVec3,
+}
+
+impl PointQuery<'_> {
+    fn point(&self) -> f64 {
+        let v = self.lum.position - self.p;
+        let r2 = v.length_squared();
+        if !(r2 > 0.0) {
+            return 0.0;
+        }
+        let r = r2.sqrt();
+        let cos_in = self.n.dot(v) / r;
+        if cos_in <= 0.0 {
+            return 0.0;
+        }
+        self.lum.intensity_towards(-v / r) * cos_in / r2
+    }
 }

@@ -1,0 +1,91 @@
+//! `auto` (issue 6, item 3; src/shading/auto.rs): its gauss4 tier against Lambert's closed form, the
+//! whole per-pixel budget against `reference` in the standard room, and the budget's monotonicity.
+mod gpu_common;
+use glam::DVec3;
+use gpu_common::*;
+use polylight::luminaire::Luminaire;
+use polylight::scene::Scene;
+use polylight::shading::{self, Method, Query, auto};
+use std::sync::Arc;
+
+#[test]
+fn gauss4_converges_like_a_fourth_order_rule() {
+    // A 0.6 × 0.3 m Lambertian panel: E has a closed form (`lambert`); gauss4's error must fall
+    // much faster with distance than the point light's.
+    let l = Luminaire::new(Arc::new(lambertian(500.0, 0.6, 0.3)), DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, DVec3::X, None, 16).unwrap();
+    let s = l.diameter();
+    let mut last = (0.0, 0.0);
+    for (i, k) in [1.5f64, 3.0, 6.0].iter().enumerate() {
+        for dir in [DVec3::new(0.0, 0.0, -1.0), DVec3::new(0.5, 0.3, -0.8).normalize(), DVec3::new(0.9, 0.0, -0.3).normalize()] {
+            let p = l.centroid() + dir * (k * s);
+            let q = Query::new(&l, p, -dir).unwrap();
+            let exact = shading::lambert::eval(&q);
+            let g = (auto::gauss4(&q) - exact).abs() / exact;
+            let pt = (shading::point::eval(&q) - exact).abs() / exact;
+            assert!(g <= 0.2 * pt + 1e-9, "k {k}: gauss4 {g:.2e} not well below point {pt:.2e}");
+            eprintln!("k {k} dir {dir}: gauss4 {g:.2e} point {pt:.2e}");
+            assert!(g < [1e-2, 1e-3, 1e-4][i], "k {k}: gauss4 error {g:.2e}");
+            if dir.x == 0.0 {
+                if i == 1 {
+                    // doubling the distance: point ~4× better, gauss4 ~16× better (from k = 6 on
+                    // the table's own interpolation, 1° steps of cos γ, ~4e-5, is the floor)
+                    assert!(last.0 / g > 8.0 && last.1 / pt > 3.0, "k {k}: ratios {} {}", last.0 / g, last.1 / pt);
+                }
+                last = (g, pt);
+            }
+        }
+    }
+}
+
+fn office() -> Scene {
+    Scene::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("public/scenes/office.json")).unwrap()
+}
+
+#[test]
+fn auto_stays_within_its_budget_on_the_work_surfaces() {
+    let s = office();
+    let lums: Vec<(&Luminaire, f64)> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+    let mut worst = 0.0f64;
+    let mut stats = auto::Stats::default();
+    for i in 0..6 {
+        for j in 0..4 {
+            for (z, n) in [(0.0, DVec3::Z), (0.75, DVec3::Z), (2.8, DVec3::NEG_Z)] {
+                let p = DVec3::new(0.5 + i as f64, 0.5 + j as f64, z);
+                let r: f64 = lums.iter().map(|(l, d)| d * shading::illuminance(Method::Reference, l, p, n)).sum();
+                let (e, st) = auto::illuminance_scene_tol(&lums, p, n, auto::TOLERANCE);
+                assert!(e.is_finite() && e >= 0.0);
+                stats.point += st.point;
+                stats.gauss4 += st.gauss4;
+                stats.near += st.near;
+                if z < 1.0 {
+                    // the floor and the desk height: the tolerance's 1 % (with the near-field tier's
+                    // own error as a margin)
+                    worst = worst.max((e - r).abs() / r);
+                } else if r > 1.0 {
+                    // the ceiling just above suspended luminaires: the near-field tier's accuracy
+                    assert!((e - r).abs() / r < 0.15, "ceiling {p}: {e} vs {r}");
+                }
+            }
+        }
+    }
+    eprintln!("worst relative error on the work surfaces {worst:.4}; tiers {stats:?}");
+    assert!(worst < 0.015, "worst {worst}");
+    assert!(stats.point > 0 && stats.gauss4 > 0 && stats.near > 0, "{stats:?}");
+}
+
+#[test]
+fn a_looser_tolerance_never_refines_more() {
+    let s = office();
+    let lums: Vec<(&Luminaire, f64)> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+    for i in 0..12 {
+        let p = DVec3::new(0.25 + 0.5 * i as f64, 0.3 + 0.3 * i as f64, 0.0);
+        let mut prev: Option<auto::Stats> = None;
+        for tol in [0.003, 0.01, 0.03, 0.1, 0.3] {
+            let (_, st) = auto::illuminance_scene_tol(&lums, p, DVec3::Z, tol);
+            if let Some(pr) = prev {
+                assert!(st.point >= pr.point && st.near <= pr.near, "{p} tol {tol}: {st:?} after {pr:?}");
+            }
+            prev = Some(st);
+        }
+    }
+}
