@@ -92,14 +92,15 @@ fn auto_tier(li: u32, p: vec3f, a: f32) -> u32 {
     let dl = length(d);
     let k = dl / lums[li].extra.z;
     let h = dot(d, lums[li].nadir.xyz);
-    var el = 90.0;
+    // elevation bins 0–20°, 20–50°, 50–90° by the sine (no asin): sin 20° = 0.34202, sin 50° = 0.76604
+    var se = 1.0;
     if (dl > 0.0) {
-        el = degrees(asin(clamp(abs(h) / dl, 0.0, 1.0)));
+        se = abs(h) / dl;
     }
     var b = 2u;
-    if (el < 20.0) {
+    if (se < 0.34202014) {
         b = 0u;
-    } else if (el < 50.0) {
+    } else if (se < 0.76604444) {
         b = 1u;
     }
     if (h < 0.0) {

@@ -215,8 +215,9 @@ pub fn bin(lum: &Luminaire, p: DVec3) -> (usize, usize) {
     let d = p - lum.centroid();
     let l = d.length();
     let h = d.dot(lum.nadir);
-    let el = if l > 0.0 { (h.abs() / l).clamp(0.0, 1.0).asin().to_degrees() } else { 90.0 };
-    (if h >= 0.0 { 0 } else { 1 }, BINS_DEG.iter().position(|b| el < *b).unwrap_or(BINS_DEG.len() - 1))
+    // compared by the sine (as the WGSL twin does, without asin)
+    let se = if l > 0.0 { h.abs() / l } else { 1.0 };
+    (if h >= 0.0 { 0 } else { 1 }, BINS_DEG.iter().position(|b| se < b.to_radians().sin()).unwrap_or(BINS_DEG.len() - 1))
 }
 
 /// The tier for a luminaire at p allowed the relative error `allowed` of its own value.
