@@ -212,7 +212,7 @@ type F = Box<dyn Fn(&Query) -> (f64, u32)>;
 fn variants() -> Vec<(String, F)> {
     let mut v: Vec<(String, F)> = Vec::new();
     v.push(("cubature".into(), Box::new(|q| (cubature::eval(q, cubature::Weighting::Eq10), 0))));
-    for l in [0, 1, 2] {
+    for l in [0, 1, 2, 3, 4] {
         v.push((format!("lib:{l}"), Box::new(move |q| cubature_adaptive::eval_with(q, l))));
     }
     for w in [W::Mean, W::CosOut, W::CosIn] {

@@ -1,153 +1,110 @@
 //! `cubature-adaptive`: the paper's cubature with the geometric term taken exactly and the fan
-//! triangles subdivided where the luminance varies (issue 6, item 4; past Luksch, Prost, Wimmer 2020).
+//! triangles bisected, greedily, where the luminance varies (issue 6, item 4; past Luksch, Prost,
+//! Wimmer 2020).
 //!
 //! E = ∫ L(ω) cos θ_in dω over the horizon-clipped polygon, L(ω) = I(ω)/(A·|cos θ_out|).
 //! 1. Clip, clamp the foot into the clipped polygon and fan-triangulate around it — the cubature's
-//!    steps 1–3 ([`super::cubature`], [`geometry::fan`]).
-//! 2. Per triangle T take the luminance at its corners, Lᵢ = Iᵢ/(A·max(|cos θ_out,i|, COS_OUT_MIN)),
-//!    and, instead of Eq. 10's mean(cos θ_in)·Ω_T, the *exact* geometric term: the projected solid
-//!    angle P_T = ∫_T cos θ_in dω by Lambert's edge sum ([`geometry::projected_solid_angle`]):
-//!    E_T = L̄_T · P_T. With L constant over T this is exact (a Lambertian luminaire gives `lambert`'s
-//!    closed form whatever the distance); the error left is only that of L̄_T, the luminance's mean.
-//! 3. Where the corner luminances differ by more than [`SPLIT_CONTRAST`] (max − min > 30 % of max) *and*
-//!    that spread times P_T exceeds [`SPLIT_REL_TOL`] of the unsplit estimate E₀ = Σ_T L̄_T·P_T (so a
-//!    grazing sliver that cannot matter is left alone), split T into four at the *angular* midpoints of
-//!    its edges and recurse, at most `levels` levels (default [`DEFAULT_LEVELS`]; `cubature-adaptive:N`).
-//!    The angular midpoint of edge ab seen from p is where the bisector of the angle ∠apb meets ab: by
-//!    the angle-bisector theorem it divides ab in the ratio |pa| : |pb|, m = a + (b − a)·|pa|/(|pa| + |pb|).
-//!    So the split follows the luminance's variation in direction (the profile is a function of ω), not
-//!    area: in the near field the corner at the foot q gets its share of the sub-triangles where the
-//!    directions spread. T-junctions are harmless: each piece is integrated on its own; they tile T.
-//!    A triangle that matters (L̄_T·P_T > SPLIT_REL_TOL·E₀) and spans more than [`SPLIT_SPAN`] (a chord
-//!    of 0.35 ≈ 20°) between two corners is split too, whatever its corners say: three corner values
-//!    cannot see a profile's variation inside 20° (a 1 m linear luminaire 2 m above the work plane:
-//!    its two fan triangles span 28°, their corners agree within 5 % and the mean is 4 % high under
-//!    it; `examples/adaptive_params.rs` measures the choice).
-//! 4. L̄_T is the mean of the corner luminances weighted by |cos θ_out,i|, i.e. Σ Iᵢ / (A·Σ cᵢ) — the
-//!    dot-out cubature's luminance: a corner seen at grazing, whose L grows as 1/cos θ_out while its
-//!    share of the projected solid angle vanishes, does not dominate the triangle. (Measured on the
-//!    near-field set, `examples/adaptive_eval.rs`: the plain mean of L gives 2× the NRMSE at level 0.)
-//!    So level 0 (`cubature-adaptive:0`) is the dot-out cubature with the exact projected solid angle —
-//!    the form `cubature-dotout` itself now takes ([`super::cubature`]); the levels add the subdivision.
+//!    steps 1–3 ([`super::cubature`], [`geometry::fan`]). One profile lookup per node (q and each
+//!    clipped vertex), shared by the triangles that meet there.
+//! 2. Per triangle T with corner directions uᵢ (unit, from p) take Lᵢ = Iᵢ/(A·cᵢ),
+//!    cᵢ = max(|cos θ_out,i|, COS_OUT_MIN), and instead of Eq. 10's mean(cos θ_in)·Ω_T the *exact*
+//!    geometric term: the projected solid angle P_T = ∫_T cos θ_in dω by Lambert's edge sum
+//!    P_T = ½ |Σ_e Θ_e n·Γ_e| (Lambert 1760; Arvo 1995), Θ_e = ∠(uₐ, u_b) = atan2(|uₐ × u_b|, uₐ·u_b),
+//!    Γ_e = uₐ × u_b / |uₐ × u_b|. E_T = L̄_T · P_T with L̄_T = Σ Iᵢ / (A·Σ cᵢ), the corners'
+//!    luminance weighted by |cos θ_out,i|: a corner seen at grazing, whose L grows as 1/cos θ_out
+//!    while its share of the projected solid angle vanishes, does not dominate the triangle; exact
+//!    for a Lambertian luminaire (I ∝ cos θ_out) at any distance. (Measured on the near-field set,
+//!    `examples/adaptive_tune.rs`: the plain mean of L gives 1.40× cubature's NRMSE, the cos θ_in
+//!    weighted mean 1.09×, this one 0.81×.) The edge terms are kept per edge: the fan's radial
+//!    edges q→vᵢ are shared by two triangles (with opposite signs), so the fan costs 2n terms.
+//! 3. Refinement, greedy: every triangle has an indicator — (Lmax − Lmin)·P_T when its corners
+//!    differ by more than [`SPLIT_CONTRAST`] of Lmax, and at least E_T when one of its edges spans
+//!    more than [`SPLIT_SPAN`] rad (three corners cannot see a profile's variation inside 20°) —
+//!    and while the largest indicator exceeds [`SPLIT_REL_TOL`] of the unsplit estimate
+//!    E₀ = Σ_T E_T and the budget of extra lookups (`levels` per fan triangle, rounded up;
+//!    `cubature-adaptive:N`, default [`DEFAULT_LEVELS`]) lasts, that triangle is bisected: the edge
+//!    with the largest |Lₐ − L_b|·Θ_e is cut at its angular midpoint u_m = (uₐ + u_b)/|uₐ + u_b|
+//!    (the profile is a function of ω, so the cut follows the direction, not the area; in the near
+//!    field it moves the nodes towards the foot where a narrow beam peaks) and the two halves
+//!    replace it. The midpoint lies on the great circle of the cut edge, so each half edge carries
+//!    exactly half its edge term and angle; only the new edge u_m→u_c is computed, once for both
+//!    halves (with opposite signs). The lookup at u_m is shared with the neighbour across the cut
+//!    edge when it is cut too (same u_m bit for bit). At most [`MAX_TRIANGLES`] triangles.
+//!    Bisection spends one lookup per step where the paper-era split in four spent three, and the
+//!    greedy order spends them on the triangles that carry the largest luminance contrast × P_T
+//!    (measured, `cargo run --release --example adaptive_tune`, docs/methods.md).
+//! 4. E = Σ_T E_T. `cubature-adaptive:0` (no budget) is `cubature-dotout`.
 //! For an angularly tiny triangle the edge sum loses digits to cancellation (each term is O(θ), the
-//! sum O(θ²)): harmless in f64 (1e-16/θ relative), not in f32 (1e-7/θ relative), so the WGSL twin
+//! sum O(θ²)): harmless in f64 (1e-16/θ relative), not in f32 (1e-7/θ² relative), so the WGSL twin
 //! takes P_T = Ω_T·mean(cos θ_in,i) where every edge of T spans less than [`SMALL_CHORD`] rad, which
 //! agrees with the edge sum to O(θ²) ≈ 4e-4 relative (cos θ_in is linear in ω: the mean of its corners
 //! is its mean over the planar triangle, and the spherical one differs from it at second order in the
-//! triangle's angular size θ — not in Ω: a thin triangle seen edge-on has a tiny Ω and a large θ).
-//! The WGSL twin (`shaders/cubature_adaptive.wgsl`) runs the same steps with an explicit stack.
-use super::{COS_OUT_MIN, Query, geometry};
+//! triangle's angular size θ).
+//! The WGSL twin (`shaders/cubature_adaptive.wgsl`) runs the same steps with fixed arrays.
+use super::{COS_OUT_MIN, Query};
 use glam::DVec3;
 
-/// Relative luminance contrast of a triangle's corners above which it is split.
+/// Relative luminance contrast of a triangle's corners above which it is a candidate for a split.
 pub const SPLIT_CONTRAST: f64 = 0.3;
-/// A triangle is split only when its luminance spread times its projected solid angle exceeds this
-/// fraction of the unsplit estimate E₀ (it could change E by that much).
+/// Splitting stops when the largest indicator is below this fraction of the unsplit estimate E₀.
 pub const SPLIT_REL_TOL: f64 = 0.03;
-/// A triangle whose edges span more than this chord (≈ rad) seen from p, and whose estimate exceeds
-/// SPLIT_REL_TOL of E₀, is split even when its corners agree (0: never).
+/// A triangle one of whose edges spans more than this angle (rad) seen from p is a candidate
+/// whatever its corners say (0: never).
 pub const SPLIT_SPAN: f64 = 0.35;
-/// Levels of subdivision of `cubature-adaptive` (each splits a triangle into four);
+/// Extra profile lookups per fan triangle of `cubature-adaptive` (each bisects one triangle);
 /// `cubature-adaptive:N` selects N (0 to [`MAX_LEVELS`]).
 pub const DEFAULT_LEVELS: u32 = 1;
 pub const MAX_LEVELS: u32 = 4;
+/// Most triangles the refinement keeps (the WGSL twin's array size).
+pub const MAX_TRIANGLES: usize = 64;
+/// Most midpoint lookups remembered for sharing between neighbours.
+pub const MID_CACHE: usize = 16;
 /// Chord (≈ angle, rad) below which every edge of a triangle must lie for the WGSL twin to take its
 /// projected solid angle as Ω·mean(cos θ_in).
 pub const SMALL_CHORD: f64 = 0.02;
 
-#[derive(Clone, Copy)]
-struct Cn {
-    l: f64,
-    w: f64,
+#[derive(Clone, Copy, Default)]
+struct Tri {
+    /// corner directions (unit, from p)
+    u: [DVec3; 3],
+    /// corner luminances and their weights |cos θ_out|
+    l: [f64; 3],
+    c: [f64; 3],
+    /// signed Lambert terms Θ·n·Γ of the edges 0→1, 1→2, 2→0, and their angles Θ
+    t: [f64; 3],
+    th: [f64; 3],
+    est: f64,
+    ind: f64,
 }
 
-struct Ctx<'a> {
-    q: &'a Query<'a>,
-    a_inv: f64,
-    max_level: u32,
-    /// Profile lookups made (for the bench's cost accounting).
-    lookups: u32,
-    /// Luminance spread × projected solid angle (lx) below which a triangle is not split.
-    abs_tol: f64,
+/// Lambert's term Θ·n·Γ of the edge a→b (unit vectors) and its angle Θ.
+#[inline]
+fn edge_term(a: DVec3, b: DVec3, n: DVec3) -> (f64, f64) {
+    let cr = a.cross(b);
+    let s = cr.length();
+    let th = s.atan2(a.dot(b));
+    if s > 0.0 { (th * n.dot(cr) / s, th) } else { (0.0, th) }
+}
+
+#[derive(Clone, Copy)]
+struct Params {
     contrast: f64,
-    /// Chord (≈ angle, rad) above which a triangle that matters is split whatever its corners say.
     span: f64,
 }
 
-impl Ctx<'_> {
-    /// Luminance (cd/m²) of the polygon towards p from its point x, and its weight.
-    fn lum(&mut self, x: DVec3) -> Cn {
-        let v = x - self.q.p;
-        let r = v.length();
-        if !(r > 0.0) {
-            return Cn { l: 0.0, w: 0.0 };
-        }
-        let d = v / r;
-        self.lookups += 1;
-        let i = self.q.lum.intensity_towards(-d);
-        let c = d.dot(self.q.lum.nadir).abs().max(COS_OUT_MIN);
-        Cn { l: i * self.a_inv / c, w: c }
-    }
-
-    /// Projected solid angle of the triangle (x0, x1, x2) seen from p: Lambert's edge sum
-    /// ([`geometry::projected_solid_angle`]), in f64 to full precision also for tiny triangles.
-    fn psa(&self, x: [DVec3; 3]) -> f64 {
-        let v = [x[0] - self.q.p, x[1] - self.q.p, x[2] - self.q.p];
-        geometry::projected_solid_angle(&v, self.q.n)
-    }
-
-    fn lbar(l: &[Cn; 3]) -> f64 {
-        let ws = l[0].w + l[1].w + l[2].w;
-        if ws > 0.0 { (l[0].l * l[0].w + l[1].l * l[1].w + l[2].l * l[2].w) / ws } else { (l[0].l + l[1].l + l[2].l) / 3.0 }
-    }
-
-    /// Whether a triangle with corners `x`, corner luminances `l` and projected solid angle `p` is split.
-    fn splits(&self, x: &[DVec3; 3], l: &[Cn; 3], p: f64, level: u32) -> bool {
-        if level >= self.max_level {
-            return false;
-        }
-        let lmax = l[0].l.max(l[1].l).max(l[2].l);
-        let lmin = l[0].l.min(l[1].l).min(l[2].l);
-        if !(lmax > 0.0) {
-            return false;
-        }
-        if lmax - lmin > self.contrast * lmax && (lmax - lmin) * p > self.abs_tol {
-            return true;
-        }
-        // wide triangles that matter: the corners cannot see the profile's variation inside
-        if self.span > 0.0 && Self::lbar(l) * p > self.abs_tol {
-            let u = [(x[0] - self.q.p).normalize_or_zero(), (x[1] - self.q.p).normalize_or_zero(), (x[2] - self.q.p).normalize_or_zero()];
-            let chord = (u[0] - u[1]).length().max((u[1] - u[2]).length()).max((u[2] - u[0]).length());
-            return chord > self.span;
-        }
-        false
-    }
-
-    fn tri(&mut self, x: [DVec3; 3], l: [Cn; 3], level: u32) -> f64 {
-        let p = self.psa(x);
-        if self.splits(&x, &l, p, level) {
-            return self.split(x, l, level);
-        }
-        Self::lbar(&l) * p
-    }
-
-    fn split(&mut self, x: [DVec3; 3], l: [Cn; 3], level: u32) -> f64 {
-        let m01 = self.mid(x[0], x[1]);
-        let m12 = self.mid(x[1], x[2]);
-        let m20 = self.mid(x[2], x[0]);
-        let (l01, l12, l20) = (self.lum(m01), self.lum(m12), self.lum(m20));
-        self.tri([x[0], m01, m20], [l[0], l01, l20], level + 1)
-            + self.tri([m01, x[1], m12], [l01, l[1], l12], level + 1)
-            + self.tri([m20, m12, x[2]], [l20, l12, l[2]], level + 1)
-            + self.tri([m01, m12, m20], [l01, l12, l20], level + 1)
-    }
-
-    /// The angular midpoint of the segment ab seen from p (module comment, step 3).
-    fn mid(&self, a: DVec3, b: DVec3) -> DVec3 {
-        let (ra, rb) = ((a - self.q.p).length(), (b - self.q.p).length());
-        let s = ra + rb;
-        let t = if s > 0.0 { ra / s } else { 0.5 };
-        a + (b - a) * t
+/// E_T and the split indicator of a triangle whose corners and edge terms are set (module step 3).
+#[inline]
+fn finish(t: &mut Tri, p: Params) {
+    let psa = 0.5 * (t.t[0] + t.t[1] + t.t[2]).abs();
+    let cs = t.c[0] + t.c[1] + t.c[2];
+    let lbar = if cs > 0.0 { (t.l[0] * t.c[0] + t.l[1] * t.c[1] + t.l[2] * t.c[2]) / cs } else { 0.0 };
+    t.est = lbar * psa;
+    let lmax = t.l[0].max(t.l[1]).max(t.l[2]);
+    let lmin = t.l[0].min(t.l[1]).min(t.l[2]);
+    let spread = lmax - lmin;
+    t.ind = if spread > p.contrast * lmax { spread * psa } else { 0.0 };
+    if p.span > 0.0 && t.th[0].max(t.th[1]).max(t.th[2]) > p.span {
+        t.ind = t.ind.max(t.est);
     }
 }
 
@@ -155,43 +112,111 @@ pub fn eval(q: &Query, levels: u32) -> f64 {
     eval_with(q, levels).0
 }
 
-/// With a given number of subdivision levels; returns (E, profile lookups).
-pub fn eval_with(q: &Query, max_level: u32) -> (f64, u32) {
-    eval_params(q, max_level, SPLIT_CONTRAST, SPLIT_REL_TOL, SPLIT_SPAN)
+/// With a given budget (`levels` extra lookups per fan triangle); returns (E, profile lookups).
+pub fn eval_with(q: &Query, levels: u32) -> (f64, u32) {
+    eval_params(q, levels, SPLIT_CONTRAST, SPLIT_REL_TOL, SPLIT_SPAN)
 }
 
-/// With every parameter given (the bench's and the examples' parameter studies).
-pub fn eval_params(q: &Query, max_level: u32, contrast: f64, rel_tol: f64, span: f64) -> (f64, u32) {
-    if q.clipped.is_empty() {
+/// With every parameter given (the examples' parameter studies).
+pub fn eval_params(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64) -> (f64, u32) {
+    let m = q.clipped.len();
+    if m == 0 {
         return (0.0, 0);
     }
+    let prm = Params { contrast, span };
     let lum = q.lum;
-    let mut cx = Ctx { q, a_inv: 1.0 / lum.area_m2, max_level, lookups: 0, abs_tol: 0.0, contrast, span };
-    // Corner luminances shared between neighbouring fan triangles (the fan's vertices are copies of
-    // q and of the clipped polygon's vertices, so exact equality finds them).
-    let mut seen: Vec<(DVec3, Cn)> = Vec::with_capacity(q.clipped.len() + 1);
-    let mut tris = Vec::new();
+    let a_inv = 1.0 / lum.area_m2;
+    let n = q.n;
+    let mut lookups = 0u32;
+    let mut look = |u: DVec3, lookups: &mut u32| -> (f64, f64) {
+        *lookups += 1;
+        let i = lum.intensity_towards(-u);
+        let c = u.dot(lum.nadir).abs().max(COS_OUT_MIN);
+        (i * a_inv / c, c)
+    };
+    let dir = |x: DVec3| -> DVec3 { (x - q.p).normalize_or_zero() };
+    let uq = dir(q.q);
+    let (lq, cq) = if uq == DVec3::ZERO { (0.0, 0.0) } else { look(uq, &mut lookups) };
+    // nodes: direction, (L, c), radial edge term q→vᵢ
+    let mut nodes: Vec<(DVec3, (f64, f64), (f64, f64))> = Vec::with_capacity(m);
+    for x in &q.clipped {
+        let u = dir(*x);
+        let lc = if *x == q.q { (lq, cq) } else if u == DVec3::ZERO { (0.0, 0.0) } else { look(u, &mut lookups) };
+        nodes.push((u, lc, edge_term(uq, u, n)));
+    }
+    // the fan of geometry::fan: triangles (q, vᵢ, vᵢ₊₁) with positive area
+    let scale = q.clipped.iter().map(|x| (*x - q.clipped[0]).length()).fold(0.0, f64::max);
+    let tol = 1e-12 * scale * scale;
+    let mut tris: Vec<Tri> = Vec::with_capacity(MAX_TRIANGLES);
     let mut e0 = 0.0;
-    for t in geometry::fan(q.q, &q.clipped, lum.nadir) {
-        let mut l = [Cn { l: 0.0, w: 0.0 }; 3];
-        for k in 0..3 {
-            l[k] = match seen.iter().find(|(x, _)| *x == t[k]) {
-                Some((_, v)) => *v,
-                None => {
-                    let v = cx.lum(t[k]);
-                    seen.push((t[k], v));
-                    v
-                }
-            };
+    for i in 0..m {
+        let j = if i + 1 == m { 0 } else { i + 1 };
+        if !((q.clipped[i] - q.q).cross(q.clipped[j] - q.q).dot(lum.nadir) > tol) || tris.len() >= MAX_TRIANGLES {
+            continue;
         }
-        let p = cx.psa(t);
-        e0 += Ctx::lbar(&l) * p;
-        tris.push((t, l, p));
+        let (a, b) = (&nodes[i], &nodes[j]);
+        let (bt, bth) = edge_term(a.0, b.0, n);
+        let mut t = Tri {
+            u: [uq, a.0, b.0],
+            l: [lq, a.1.0, b.1.0],
+            c: [cq, a.1.1, b.1.1],
+            t: [a.2.0, bt, -b.2.0],
+            th: [a.2.1, bth, b.2.1],
+            est: 0.0,
+            ind: 0.0,
+        };
+        finish(&mut t, prm);
+        e0 += t.est;
+        tris.push(t);
     }
-    cx.abs_tol = rel_tol * e0;
-    let mut e = 0.0;
-    for (t, l, p) in tris {
-        e += if cx.splits(&t, &l, p, 0) { cx.split(t, l, 0) } else { Ctx::lbar(&l) * p };
+    let budget = levels.saturating_mul(tris.len() as u32);
+    let lim = lookups.saturating_add(budget);
+    let abs_tol = rel_tol * e0;
+    let mut cache = [(DVec3::ZERO, 0.0, 0.0); MID_CACHE];
+    let mut nc = 0;
+    while lookups < lim && tris.len() < MAX_TRIANGLES {
+        let (mut bi, mut bv) = (0, -1.0);
+        for (i, t) in tris.iter().enumerate() {
+            if t.ind > bv {
+                bv = t.ind;
+                bi = i;
+            }
+        }
+        if !(bv > abs_tol) {
+            break;
+        }
+        let t = tris[bi];
+        // the edge with the largest luminance difference × angle
+        let w = |k: usize| (t.l[k] - t.l[(k + 1) % 3]).abs() * t.th[k];
+        let k = if w(0) >= w(1) && w(0) >= w(2) {
+            0
+        } else if w(1) >= w(2) {
+            1
+        } else {
+            2
+        };
+        let (ka, kb, kc) = (k, (k + 1) % 3, (k + 2) % 3);
+        let um = (t.u[ka] + t.u[kb]).normalize_or_zero();
+        let (lm, cm) = match cache[..nc].iter().find(|e| e.0 == um) {
+            Some(e) => (e.1, e.2),
+            None => {
+                let v = if um == DVec3::ZERO { (0.0, 0.0) } else { look(um, &mut lookups) };
+                if nc < MID_CACHE {
+                    cache[nc] = (um, v.0, v.1);
+                    nc += 1;
+                }
+                v
+            }
+        };
+        let (tmc, thmc) = edge_term(um, t.u[kc], n);
+        let (half, hth) = (0.5 * t.t[ka], 0.5 * t.th[ka]);
+        // (a, m, c): edges a→m, m→c, c→a; (m, b, c): edges m→b, b→c, c→m
+        let mut c1 = Tri { u: [t.u[ka], um, t.u[kc]], l: [t.l[ka], lm, t.l[kc]], c: [t.c[ka], cm, t.c[kc]], t: [half, tmc, t.t[kc]], th: [hth, thmc, t.th[kc]], est: 0.0, ind: 0.0 };
+        let mut c2 = Tri { u: [um, t.u[kb], t.u[kc]], l: [lm, t.l[kb], t.l[kc]], c: [cm, t.c[kb], t.c[kc]], t: [half, t.t[kb], -tmc], th: [hth, t.th[kb], thmc], est: 0.0, ind: 0.0 };
+        finish(&mut c1, prm);
+        finish(&mut c2, prm);
+        tris[bi] = c1;
+        tris.push(c2);
     }
-    (e, cx.lookups)
+    (tris.iter().map(|t| t.est).sum(), lookups)
 }
