@@ -212,7 +212,7 @@ type F = Box<dyn Fn(&Query) -> (f64, u32)>;
 fn variants() -> Vec<(String, F)> {
     let mut v: Vec<(String, F)> = Vec::new();
     v.push(("cubature".into(), Box::new(|q| (cubature::eval(q, cubature::Weighting::Eq10), 0))));
-    for l in [0, 1, 2, 3, 4] {
+    for l in [0, 1, 2, 3, 4, 12] {
         v.push((format!("lib:{l}"), Box::new(move |q| cubature_adaptive::eval_with(q, l))));
     }
     for w in [W::Mean, W::CosOut, W::CosIn] {
@@ -233,6 +233,14 @@ fn variants() -> Vec<(String, F)> {
     for (bp, tol, sp, con, ba) in grid {
         let f = Fp { contrast: con, tol, span: sp, budget_abs: ba as u32, budget_per: bp, edge: 1, share: true };
         v.push((format!("fast b{bp}+{ba} t{tol} s{sp} c{con}"), Box::new(move |q| fast(q, &f))));
+    }
+    for (bp, mode) in [(0.0, 1u8), (0.0, 0), (1.0, 1), (1.0, 0), (2.0, 0)] {
+        let f = Fp { contrast: 0.3, tol: 0.03, span: 0.35, budget_abs: 0, budget_per: bp, edge: 1, share: true };
+        v.push((format!("blend b{bp} m{mode}"), Box::new(move |q| fastb(q, &f, mode))));
+    }
+    for bp in [0.0, 0.5, 0.75, 1.0, 2.0] {
+        let f = Fp { contrast: 0.3, tol: 0.03, span: 0.35, budget_abs: 0, budget_per: bp, edge: 1, share: true };
+        v.push((format!("blendc b{bp}"), Box::new(move |q| fastc(q, &f))));
     }
     v
 }
@@ -313,6 +321,16 @@ fn main() {
     let rounds: usize = std::env::var("ROUNDS").ok().and_then(|s| s.parse().ok()).unwrap_or(5);
     let verbose = std::env::var("VERBOSE").is_ok();
     let data = load();
+    if let Ok(name) = std::env::var("MCCHECK") {
+        for d in data.iter().filter(|d| d.name.contains(&name)) {
+            let r: f64 = d.wref.iter().sum();
+            let mc: f64 = d.wp.iter().map(|(p, n)| shading::illuminance(Method::Mc { samples: 1 << 18 }, &d.wl, *p, *n)).sum();
+            let ad: f64 = d.wp.iter().map(|(p, n)| Query::new(&d.wl, *p, *n).map_or(0.0, |q| cubature_adaptive::eval(&q, 12))).sum();
+            let pt: f64 = d.wp.iter().map(|(p, n)| shading::illuminance(Method::Point, &d.wl, *p, *n)).sum();
+            println!("{}: polygon {:?} area {:.4}; sum E ref {r:.4} mc {mc:.4} ({:+.3}%) adaptive:12 {ad:.4} ({:+.3}%) point {pt:.4} ({:+.3}%)", d.name, d.lum.polygon.len(), d.lum.area_m2, 100.0 * (mc / r - 1.0), 100.0 * (ad / r - 1.0), 100.0 * (pt / r - 1.0));
+        }
+        return;
+    }
     if std::env::var("PROFILE").is_ok() {
         for d in data.iter().step_by(7) {
             print!("{:40.40} ", d.name);
@@ -621,4 +639,319 @@ pub fn fast(q: &Query, p: &Fp) -> (f64, u32) {
         nt += 1;
     }
     (tris[..nt].iter().map(|t| t.est).sum(), lookups.get())
+}
+
+#[derive(Clone, Copy, Default)]
+struct BT {
+    u: [DVec3; 3],
+    x: [DVec3; 3],
+    r: [f64; 3],
+    l: [f64; 3],
+    c: [f64; 3],
+    t: [f64; 3],
+    th: [f64; 3],
+    g: [f64; 3],
+    om: f64,
+    est: f64,
+    ind: f64,
+}
+
+/// −(n·ν_out)·∫_e dl/r for the edge a→b of a triangle wound counter-clockwise around `axis`.
+#[inline]
+fn log_term(a: DVec3, b: DVec3, ra: f64, rb: f64, n: DVec3, axis: DVec3) -> f64 {
+    let e = b - a;
+    let l = e.length();
+    if !(l > 0.0) {
+        return 0.0;
+    }
+    let nu = e.cross(axis) / l;
+    let s = ra + rb;
+    let den = ((s - l) * (s + l)).max(0.0);
+    let lg = if den > 0.0 { ((s + l) * (s + l) / den).ln() } else { 0.0 };
+    -n.dot(nu) * lg
+}
+
+fn bt_finish(t: &mut BT, p: &Fp, s0: f64, mode: u8) {
+    let pp = 0.5 * (t.t[0] + t.t[1] + t.t[2]).abs();
+    let g = (s0 * t.om + t.g[0] + t.g[1] + t.g[2]).max(0.0);
+    let cs = t.c[0] + t.c[1] + t.c[2];
+    let ii = [t.l[0] * t.c[0], t.l[1] * t.c[1], t.l[2] * t.c[2]];
+    let isum = ii[0] + ii[1] + ii[2];
+    let ea = if cs > 0.0 { pp * isum / cs } else { 0.0 };
+    let eb = g * isum / 3.0;
+    let lmax = t.l[0].max(t.l[1]).max(t.l[2]);
+    let lmin = t.l[0].min(t.l[1]).min(t.l[2]);
+    let imax = ii[0].max(ii[1]).max(ii[2]);
+    let imin = ii[0].min(ii[1]).min(ii[2]);
+    let sa = if lmax > 0.0 { (lmax - lmin) / lmax } else { 0.0 };
+    let sb = if imax > 0.0 { (imax - imin) / imax } else { 0.0 };
+    let lam = if sa + sb > 0.0 { sb / (sa + sb) } else { 1.0 };
+    t.est = match mode {
+        1 => eb,
+        _ => lam * ea + (1.0 - lam) * eb,
+    };
+    let spread = lmax - lmin;
+    t.ind = if spread > p.contrast * lmax { spread * pp } else { 0.0 };
+    if p.span > 0.0 && t.th[0].max(t.th[1]).max(t.th[2]) > p.span {
+        t.ind = t.ind.max(t.est);
+    }
+}
+
+pub fn fastb(q: &Query, p: &Fp, mode: u8) -> (f64, u32) {
+    let m = q.clipped.len();
+    if m == 0 {
+        return (0.0, 0);
+    }
+    let lum = q.lum;
+    let a_inv = 1.0 / lum.area_m2;
+    let n = q.n;
+    let axis = lum.nadir;
+    let s0 = -q.h.signum() * n.dot(axis);
+    let mut lookups = 0u32;
+    let look = |u: DVec3, lk: &mut u32| -> (f64, f64) {
+        *lk += 1;
+        let i = lum.intensity_towards(-u);
+        let c = u.dot(lum.nadir).abs().max(COS_OUT_MIN);
+        (i * a_inv / c, c)
+    };
+    let rq = (q.q - q.p).length();
+    let uq = (q.q - q.p) / rq;
+    let (lq, cq) = look(uq, &mut lookups);
+    let mut nodes = Vec::with_capacity(m);
+    for x in &q.clipped {
+        let r = (*x - q.p).length();
+        let u = (*x - q.p) / r;
+        let lc = if *x == q.q { (lq, cq) } else { look(u, &mut lookups) };
+        nodes.push((u, lc, edge_term(uq, u, n), r, log_term(q.q, *x, rq, r, n, axis)));
+    }
+    let scale = q.clipped.iter().map(|x| (*x - q.clipped[0]).length()).fold(0.0, f64::max);
+    let tol = 1e-12 * scale * scale;
+    let mut tris: Vec<BT> = Vec::with_capacity(64);
+    let mut e0 = 0.0;
+    for i in 0..m {
+        let j = if i + 1 == m { 0 } else { i + 1 };
+        if !((q.clipped[i] - q.q).cross(q.clipped[j] - q.q).dot(axis) > 1e-12 * scale * scale) {
+            continue;
+        }
+        let _ = tol;
+        let (a, b) = (&nodes[i], &nodes[j]);
+        let (bt, bth) = edge_term(a.0, b.0, n);
+        let mut t = BT {
+            u: [uq, a.0, b.0],
+            x: [q.q, q.clipped[i], q.clipped[j]],
+            r: [rq, a.3, b.3],
+            l: [lq, a.1.0, b.1.0],
+            c: [cq, a.1.1, b.1.1],
+            t: [a.2.0, bt, -b.2.0],
+            th: [a.2.1, bth, b.2.1],
+            g: [a.4, log_term(q.clipped[i], q.clipped[j], a.3, b.3, n, axis), -b.4],
+            om: geometry::solid_angle(q.q - q.p, q.clipped[i] - q.p, q.clipped[j] - q.p),
+            est: 0.0,
+            ind: 0.0,
+        };
+        bt_finish(&mut t, p, s0, mode);
+        e0 += t.est;
+        tris.push(t);
+    }
+    let budget = p.budget_abs + (p.budget_per * tris.len() as f64).ceil() as u32;
+    let lim = lookups + budget;
+    let abs_tol = p.tol * e0;
+    let mut cache: Vec<(DVec3, f64, f64)> = Vec::new();
+    while lookups < lim && tris.len() < 64 {
+        let (mut bi, mut bv) = (0, -1.0);
+        for (i, t) in tris.iter().enumerate() {
+            if t.ind > bv {
+                bv = t.ind;
+                bi = i;
+            }
+        }
+        if !(bv > abs_tol) {
+            break;
+        }
+        let t = tris[bi];
+        let w = |k: usize| (t.l[k] - t.l[(k + 1) % 3]).abs() * t.th[k];
+        let k = if w(0) >= w(1) && w(0) >= w(2) { 0 } else if w(1) >= w(2) { 1 } else { 2 };
+        let (ka, kb, kc) = (k, (k + 1) % 3, (k + 2) % 3);
+        let um = (t.u[ka] + t.u[kb]).normalize();
+        let tt = t.r[ka] / (t.r[ka] + t.r[kb]);
+        let xm = t.x[ka] + (t.x[kb] - t.x[ka]) * tt;
+        let rm = (xm - q.p).length();
+        let (lm, cm) = match cache.iter().find(|e| e.0 == um) {
+            Some(e) => (e.1, e.2),
+            None => {
+                let v = look(um, &mut lookups);
+                cache.push((um, v.0, v.1));
+                v
+            }
+        };
+        let (tmc, thmc) = edge_term(um, t.u[kc], n);
+        let gmc = log_term(xm, t.x[kc], rm, t.r[kc], n, axis);
+        let gam = log_term(t.x[ka], xm, t.r[ka], rm, n, axis);
+        let gmb = log_term(xm, t.x[kb], rm, t.r[kb], n, axis);
+        let om1 = geometry::solid_angle(t.x[ka] - q.p, xm - q.p, t.x[kc] - q.p);
+        let (half, hth) = (0.5 * t.t[ka], 0.5 * t.th[ka]);
+        let mut c1 = BT { u: [t.u[ka], um, t.u[kc]], x: [t.x[ka], xm, t.x[kc]], r: [t.r[ka], rm, t.r[kc]], l: [t.l[ka], lm, t.l[kc]], c: [t.c[ka], cm, t.c[kc]], t: [half, tmc, t.t[kc]], th: [hth, thmc, t.th[kc]], g: [gam, gmc, t.g[kc]], om: om1, est: 0.0, ind: 0.0 };
+        let mut c2 = BT { u: [um, t.u[kb], t.u[kc]], x: [xm, t.x[kb], t.x[kc]], r: [rm, t.r[kb], t.r[kc]], l: [lm, t.l[kb], t.l[kc]], c: [cm, t.c[kb], t.c[kc]], t: [half, t.t[kb], -tmc], th: [hth, t.th[kb], thmc], g: [gmb, t.g[kb], -gmc], om: (t.om - om1).max(0.0), est: 0.0, ind: 0.0 };
+        bt_finish(&mut c1, p, s0, mode);
+        bt_finish(&mut c2, p, s0, mode);
+        tris[bi] = c1;
+        tris.push(c2);
+    }
+    (tris.iter().map(|t| t.est).sum(), lookups)
+}
+
+#[derive(Clone, Copy, Default)]
+struct CT {
+    u: [DVec3; 3],
+    l: [f64; 3],
+    c: [f64; 3],
+    t: [f64; 3],
+    th: [f64; 3],
+    g: [f64; 3],
+    om: f64,
+    est: f64,
+    ind: f64,
+}
+
+#[inline]
+fn ct_finish(t: &mut CT, p: &Fp, s0: f64) {
+    let pp = 0.5 * (t.t[0] + t.t[1] + t.t[2]).abs();
+    let g = (s0 * t.om + t.g[0] + t.g[1] + t.g[2]).max(0.0);
+    let cs = t.c[0] + t.c[1] + t.c[2];
+    let ii = [t.l[0] * t.c[0], t.l[1] * t.c[1], t.l[2] * t.c[2]];
+    let isum = ii[0] + ii[1] + ii[2];
+    let ea = if cs > 0.0 { pp * isum / cs } else { 0.0 };
+    let eb = g * isum / 3.0;
+    let lmax = t.l[0].max(t.l[1]).max(t.l[2]);
+    let lmin = t.l[0].min(t.l[1]).min(t.l[2]);
+    let imax = ii[0].max(ii[1]).max(ii[2]);
+    let imin = ii[0].min(ii[1]).min(ii[2]);
+    let sa = if lmax > 0.0 { (lmax - lmin) / lmax } else { 0.0 };
+    let sb = if imax > 0.0 { (imax - imin) / imax } else { 0.0 };
+    let lam = if sa + sb > 0.0 { sb / (sa + sb) } else { 1.0 };
+    t.est = lam * ea + (1.0 - lam) * eb;
+    let spread = lmax - lmin;
+    t.ind = if spread > p.contrast * lmax { spread * pp } else { 0.0 };
+    if p.span > 0.0 && t.th[0].max(t.th[1]).max(t.th[2]) > p.span {
+        t.ind = t.ind.max(t.est);
+    }
+}
+
+/// ∫ dl/r over the segment between the plane points seen along unit ua, ub at distances ra, rb from p,
+/// times −n·ν_out (ν_out = (xb − xa) × axis / ℓ).
+#[inline]
+fn log_u(ua: DVec3, ub: DVec3, ra: f64, rb: f64, n: DVec3, axis: DVec3) -> f64 {
+    let e = ub * rb - ua * ra;
+    let l = e.length();
+    if !(l > 0.0) {
+        return 0.0;
+    }
+    let s = ra + rb;
+    let den = (s - l) * (s + l);
+    if !(den > 0.0) {
+        return 0.0;
+    }
+    -n.dot(e.cross(axis)) / l * ((s + l) * (s + l) / den).ln()
+}
+
+pub fn fastc(q: &Query, p: &Fp) -> (f64, u32) {
+    let m = q.clipped.len();
+    if m == 0 {
+        return (0.0, 0);
+    }
+    let lum = q.lum;
+    let a_inv = 1.0 / lum.area_m2;
+    let n = q.n;
+    let axis = lum.nadir;
+    let ah = q.h.abs();
+    let s0 = -q.h.signum() * n.dot(axis);
+    let mut lookups = 0u32;
+    let look = |u: DVec3, lk: &mut u32| -> (f64, f64) {
+        *lk += 1;
+        let i = lum.intensity_towards(-u);
+        let c = u.dot(lum.nadir).abs().max(COS_OUT_MIN);
+        (i * a_inv / c, c)
+    };
+    let uq = (q.q - q.p).normalize();
+    let (lq, cq) = look(uq, &mut lookups);
+    let mut nodes = [(DVec3::ZERO, (0.0, 0.0), (0.0, 0.0), 0.0); 40];
+    let mm = m.min(40);
+    for i in 0..mm {
+        let x = q.clipped[i];
+        let u = (x - q.p).normalize();
+        let lc = if x == q.q { (lq, cq) } else { look(u, &mut lookups) };
+        nodes[i] = (u, lc, edge_term(uq, u, n), log_u(uq, u, ah / cq, ah / lc.1, n, axis));
+    }
+    let scale = q.clipped.iter().map(|x| (*x - q.clipped[0]).length()).fold(0.0, f64::max);
+    let tol = 1e-12 * scale * scale;
+    let mut tris: Vec<CT> = Vec::with_capacity(64);
+    let mut e0 = 0.0;
+    for i in 0..mm {
+        let j = if i + 1 == mm { 0 } else { i + 1 };
+        if !((q.clipped[i] - q.q).cross(q.clipped[j] - q.q).dot(axis) > tol) {
+            continue;
+        }
+        let (a, b) = (&nodes[i], &nodes[j]);
+        let (bt, bth) = edge_term(a.0, b.0, n);
+        let mut t = CT {
+            u: [uq, a.0, b.0],
+            l: [lq, a.1.0, b.1.0],
+            c: [cq, a.1.1, b.1.1],
+            t: [a.2.0, bt, -b.2.0],
+            th: [a.2.1, bth, b.2.1],
+            g: [a.3, log_u(a.0, b.0, ah / a.1.1, ah / b.1.1, n, axis), -b.3],
+            om: geometry::solid_angle(uq, a.0, b.0),
+            est: 0.0,
+            ind: 0.0,
+        };
+        ct_finish(&mut t, p, s0);
+        e0 += t.est;
+        tris.push(t);
+    }
+    let budget = p.budget_abs + (p.budget_per * tris.len() as f64).ceil() as u32;
+    let lim = lookups + budget;
+    let abs_tol = p.tol * e0;
+    let mut cache = [(DVec3::ZERO, 0.0, 0.0); 16];
+    let mut nc = 0;
+    while lookups < lim && tris.len() < 64 {
+        let (mut bi, mut bv) = (0, -1.0);
+        for (i, t) in tris.iter().enumerate() {
+            if t.ind > bv {
+                bv = t.ind;
+                bi = i;
+            }
+        }
+        if !(bv > abs_tol) {
+            break;
+        }
+        let t = tris[bi];
+        let w = |k: usize| (t.l[k] - t.l[(k + 1) % 3]).abs() * t.th[k];
+        let k = if w(0) >= w(1) && w(0) >= w(2) { 0 } else if w(1) >= w(2) { 1 } else { 2 };
+        let (ka, kb, kc) = (k, (k + 1) % 3, (k + 2) % 3);
+        let um = (t.u[ka] + t.u[kb]).normalize();
+        let (lm, cm) = match cache[..nc].iter().find(|e| e.0 == um) {
+            Some(e) => (e.1, e.2),
+            None => {
+                let v = look(um, &mut lookups);
+                if nc < 16 {
+                    cache[nc] = (um, v.0, v.1);
+                    nc += 1;
+                }
+                v
+            }
+        };
+        let (tmc, thmc) = edge_term(um, t.u[kc], n);
+        let (ra, rm, rc) = (ah / t.c[ka], ah / cm, ah / t.c[kc]);
+        let gmc = log_u(um, t.u[kc], rm, rc, n, axis);
+        let gam = log_u(t.u[ka], um, ra, rm, n, axis);
+        let om1 = geometry::solid_angle(t.u[ka], um, t.u[kc]);
+        let (half, hth) = (0.5 * t.t[ka], 0.5 * t.th[ka]);
+        let mut c1 = CT { u: [t.u[ka], um, t.u[kc]], l: [t.l[ka], lm, t.l[kc]], c: [t.c[ka], cm, t.c[kc]], t: [half, tmc, t.t[kc]], th: [hth, thmc, t.th[kc]], g: [gam, gmc, t.g[kc]], om: om1, est: 0.0, ind: 0.0 };
+        let mut c2 = CT { u: [um, t.u[kb], t.u[kc]], l: [lm, t.l[kb], t.l[kc]], c: [cm, t.c[kb], t.c[kc]], t: [half, t.t[kb], -tmc], th: [hth, t.th[kb], thmc], g: [t.g[ka] - gam, t.g[kb], -gmc], om: (t.om - om1).max(0.0), est: 0.0, ind: 0.0 };
+        ct_finish(&mut c1, p, s0);
+        ct_finish(&mut c2, p, s0);
+        tris[bi] = c1;
+        tris.push(c2);
+    }
+    (tris.iter().map(|t| t.est).sum(), lookups)
 }

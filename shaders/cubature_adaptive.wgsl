@@ -1,96 +1,100 @@
 // `cubature-adaptive` (twin of src/shading/cubature_adaptive.rs; issue 6): the fan of the clipped
-// polygon around q; per triangle E_T = L̄_T · P_T with P_T the exact projected solid angle (Lambert's
-// edge sum; Ω·mean(cos θ_in) where every edge spans < 0.02 rad, where f32 loses the edge sum to
-// cancellation)
-// and L̄_T = Σ Iᵢ / (A·Σ cᵢ), cᵢ = max(|cos θ_out,i|, 1e-6) (the cos-θ_out-weighted mean luminance).
-// A triangle whose corner luminances Lᵢ = Iᵢ/(A·cᵢ) differ by more than 30 % of the largest, and whose
-// spread × P_T exceeds 3 % of the unsplit estimate E₀ — or that spans more than 0.35 (chord) and
-// whose estimate exceeds 3 % of E₀ — is split into four at the angular midpoints
-// of its edges (m = a + (b − a)·|pa|/(|pa| + |pb|)), at most METHOD_VARIANT levels. WGSL has no
-// recursion: an explicit stack of triangles, depth first (at most 1 + 3·levels entries live).
+// polygon around q, one profile lookup per node; per triangle E_T = L̄_T · P_T with
+// L̄_T = Σ Iᵢ / (A·Σ cᵢ), cᵢ = max(|cos θ_out,i|, 1e-6), and P_T the exact projected solid angle by
+// Lambert's edge sum ½|Σ Θ_e n·Γ_e| from per-edge terms (the fan's radial edges shared by two
+// triangles; Ω·mean(cos θ_in) where every edge spans < 0.02 rad, where f32 loses the edge sum to
+// cancellation). Greedy refinement: while the largest indicator — (Lmax − Lmin)·P_T when the
+// corners differ by > 10 % of Lmax, at least E_T when an edge spans > 0.35 rad — exceeds 3 % of the
+// unsplit estimate E₀ and the budget of METHOD_VARIANT extra lookups per fan triangle lasts, bisect
+// that triangle at the angular midpoint u_m = normalize(uₐ + u_b) of its edge with the largest
+// |Lₐ − L_b|·Θ; each half edge keeps half the cut edge's term and angle, the new edge u_m→u_c is
+// computed once for both halves, and the lookup at u_m is shared with a neighbour that cuts the same
+// edge. At most CA_MAX_TRIS triangles.
 const CA_COS_OUT_MIN: f32 = 1e-6;
-const CA_SPLIT: f32 = 0.3;
+const CA_SPLIT: f32 = 0.1;
 const CA_REL_TOL: f32 = 0.03;
 const CA_SPAN: f32 = 0.35;
 const CA_SMALL_CHORD: f32 = 0.02;
-const CA_STACK: u32 = 16u;
+const CA_MAX_TRIS: u32 = 64u;
+const CA_MID_CACHE: u32 = 16u;
 
 struct CaTri {
-    a: vec3f,
-    b: vec3f,
-    c: vec3f,
+    ua: vec3f,
+    ub: vec3f,
+    uc: vec3f,
     l: vec3f,   // corner luminances
     w: vec3f,   // their weights |cos θ_out|
-    level: u32,
+    t: vec3f,   // signed Lambert terms of the edges a→b, b→c, c→a
+    th: vec3f,  // their angles
+    est: f32,
+    ind: f32,
 };
 
-var<private> ca_stack: array<CaTri, 16>;
-// Corner luminance (x) and its weight cᵢ (y) at each vertex of the clipped polygon.
-var<private> ca_vl: array<vec2f, 34>;
+var<private> ca_tris: array<CaTri, 64>;
+// Per clipped vertex: its direction, (L, c), and the radial edge term q→v (term, angle).
+var<private> ca_nu: array<vec3f, 34>;
+var<private> ca_nl: array<vec2f, 34>;
+var<private> ca_rad: array<vec2f, 34>;
+var<private> ca_mid_u: array<vec3f, 16>;
+var<private> ca_mid_l: array<vec2f, 16>;
 
-fn ca_lum(li: u32, p: vec3f, x: vec3f) -> vec2f {
+// (L, c) towards p from the polygon along −u (u unit, from p).
+fn ca_look(li: u32, u: vec3f) -> vec2f {
+    let c = max(abs(dot(u, lums[li].nadir.xyz)), CA_COS_OUT_MIN);
+    return vec2f(intensity_towards(li, -u) / (lums[li].nadir.w * c), c);
+}
+
+fn ca_dir(p: vec3f, x: vec3f) -> vec3f {
     let v = x - p;
     let r = length(v);
     if (!(r > 0.0)) {
-        return vec2f(0.0, 0.0);
+        return vec3f(0.0, 0.0, 0.0);
     }
-    let d = v / r;
-    let c = max(abs(dot(d, lums[li].nadir.xyz)), CA_COS_OUT_MIN);
-    return vec2f(intensity_towards(li, -d) / (lums[li].nadir.w * c), c);
+    return v / r;
 }
 
-fn ca_lbar(l: vec3f, w: vec3f) -> f32 {
-    let ws = w.x + w.y + w.z;
-    if (ws > 0.0) {
-        return dot(l, w) / ws;
-    }
-    return (l.x + l.y + l.z) / 3.0;
-}
-
-// Split when the corners differ (by > 30 %, spread × P_T > the tolerance), or when a triangle that
-// matters (L̄·P_T > the tolerance) spans a chord > CA_SPAN between two corners (a, b, c from p).
-fn ca_splits(l: vec3f, w: vec3f, a: vec3f, b: vec3f, c: vec3f, psa: f32, level: u32, abs_tol: f32) -> bool {
-    let lmax = max(l.x, max(l.y, l.z));
-    let lmin = min(l.x, min(l.y, l.z));
-    if (level >= METHOD_VARIANT || !(lmax > 0.0)) {
-        return false;
-    }
-    if (lmax - lmin > CA_SPLIT * lmax && (lmax - lmin) * psa > abs_tol) {
-        return true;
-    }
-    if (ca_lbar(l, w) * psa > abs_tol) {
-        let ua = normalize(a);
-        let ub = normalize(b);
-        let uc = normalize(c);
-        return max(length(ua - ub), max(length(ub - uc), length(uc - ua))) > CA_SPAN;
-    }
-    return false;
-}
-
-// Projected solid angle of the triangle (vectors from the shading point), geometry::projected_solid_angle.
-fn ca_psa(a: vec3f, b: vec3f, c: vec3f, n: vec3f) -> f32 {
-    let omega = solid_angle(a, b, c);
-    if (!(omega > 0.0)) {
-        return 0.0;
-    }
-    let ua = normalize(a);
-    let ub = normalize(b);
-    let uc = normalize(c);
-    if (max(length(ua - ub), max(length(ub - uc), length(uc - ua))) < CA_SMALL_CHORD) {
-        return omega * (max(dot(n, ua), 0.0) + max(dot(n, ub), 0.0) + max(dot(n, uc), 0.0)) / 3.0;
-    }
-    return 0.5 * abs(lambert_edge(a, b, n) + lambert_edge(b, c, n) + lambert_edge(c, a, n));
-}
-
-fn ca_mid(p: vec3f, a: vec3f, b: vec3f) -> vec3f {
-    let ra = length(a - p);
-    let rb = length(b - p);
-    let s = ra + rb;
-    var t = 0.5;
+// Lambert's term Θ·n·Γ of the edge a→b (unit vectors) and its angle Θ.
+fn ca_edge(a: vec3f, b: vec3f, n: vec3f) -> vec2f {
+    let cr = cross(a, b);
+    let s = length(cr);
+    let th = atan2(s, dot(a, b));
     if (s > 0.0) {
-        t = ra / s;
+        return vec2f(th * dot(n, cr) / s, th);
     }
-    return a + (b - a) * t;
+    return vec2f(0.0, th);
+}
+
+// E_T and the split indicator.
+fn ca_finish(t0: CaTri, n: vec3f) -> CaTri {
+    var t = t0;
+    let thmax = max(t.th.x, max(t.th.y, t.th.z));
+    var psa = 0.5 * abs(t.t.x + t.t.y + t.t.z);
+    if (thmax < CA_SMALL_CHORD) {
+        let k = max(dot(n, t.ua), 0.0) + max(dot(n, t.ub), 0.0) + max(dot(n, t.uc), 0.0);
+        psa = solid_angle(t.ua, t.ub, t.uc) * k / 3.0;
+    }
+    let cs = t.w.x + t.w.y + t.w.z;
+    var lbar = 0.0;
+    if (cs > 0.0) {
+        lbar = dot(t.l, t.w) / cs;
+    }
+    t.est = lbar * psa;
+    let lmax = max(t.l.x, max(t.l.y, t.l.z));
+    let lmin = min(t.l.x, min(t.l.y, t.l.z));
+    let spread = lmax - lmin;
+    t.ind = 0.0;
+    if (spread > CA_SPLIT * lmax) {
+        t.ind = spread * psa;
+    }
+    if (thmax > CA_SPAN) {
+        t.ind = max(t.ind, t.est);
+    }
+    return t;
+}
+
+// The triangle with its corners rotated by one: (a, b, c) → (b, c, a).
+fn ca_rot(t: CaTri) -> CaTri {
+    return CaTri(t.ub, t.uc, t.ua, t.l.yzx, t.w.yzx, t.t.yzx, t.th.yzx, t.est, t.ind);
 }
 
 fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f32 {
@@ -101,50 +105,108 @@ fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f
     let nadir = lums[li].nadir.xyz;
     let m = qy.nclip;
     let tol = fan_tol(li);
-    let lq = ca_lum(li, qy.p, qy.q);
+    var lookups = 0u;
+    let uq = ca_dir(qy.p, qy.q);
+    var lq = vec2f(0.0, 0.0);
+    if (any(uq != vec3f(0.0, 0.0, 0.0))) {
+        lq = ca_look(li, uq);
+        lookups = 1u;
+    }
     for (var i = 0u; i < m; i = i + 1u) {
-        ca_vl[i] = ca_lum(li, qy.p, clip[i]);
-    }
-    // Pass 1: the unsplit estimate E₀.
-    var e0 = 0.0;
-    for (var t = 0u; t < m; t = t + 1u) {
-        let j = select(t + 1u, 0u, t + 1u == m);
-        if (fan_area2(qy.q, m, t, nadir) > tol) {
-            let psa = ca_psa(qy.q - qy.p, clip[t] - qy.p, clip[j] - qy.p, qy.n);
-            e0 = e0 + ca_lbar(vec3f(lq.x, ca_vl[t].x, ca_vl[j].x), vec3f(lq.y, ca_vl[t].y, ca_vl[j].y)) * psa;
+        let u = ca_dir(qy.p, clip[i]);
+        ca_nu[i] = u;
+        if (all(clip[i] == qy.q)) {
+            ca_nl[i] = lq;
+        } else if (any(u != vec3f(0.0, 0.0, 0.0))) {
+            ca_nl[i] = ca_look(li, u);
+            lookups = lookups + 1u;
+        } else {
+            ca_nl[i] = vec2f(0.0, 0.0);
         }
+        ca_rad[i] = ca_edge(uq, u, qy.n);
     }
-    let abs_tol = CA_REL_TOL * e0;
-    // Pass 2: split where it matters.
-    var e = 0.0;
-    for (var t = 0u; t < m; t = t + 1u) {
-        let j = select(t + 1u, 0u, t + 1u == m);
-        if (!(fan_area2(qy.q, m, t, nadir) > tol)) {
+    var nt = 0u;
+    var e0 = 0.0;
+    for (var i = 0u; i < m; i = i + 1u) {
+        let j = select(i + 1u, 0u, i + 1u == m);
+        if (!(fan_area2(qy.q, m, i, nadir) > tol) || nt >= CA_MAX_TRIS) {
             continue;
         }
-        var sp = 1u;
-        ca_stack[0] = CaTri(qy.q, clip[t], clip[j], vec3f(lq.x, ca_vl[t].x, ca_vl[j].x), vec3f(lq.y, ca_vl[t].y, ca_vl[j].y), 0u);
-        while (sp > 0u) {
-            sp = sp - 1u;
-            let tr = ca_stack[sp];
-            let psa = ca_psa(tr.a - qy.p, tr.b - qy.p, tr.c - qy.p, qy.n);
-            if (ca_splits(tr.l, tr.w, tr.a - qy.p, tr.b - qy.p, tr.c - qy.p, psa, tr.level, abs_tol) && sp + 4u <= CA_STACK) {
-                let m01 = ca_mid(qy.p, tr.a, tr.b);
-                let m12 = ca_mid(qy.p, tr.b, tr.c);
-                let m20 = ca_mid(qy.p, tr.c, tr.a);
-                let l01 = ca_lum(li, qy.p, m01);
-                let l12 = ca_lum(li, qy.p, m12);
-                let l20 = ca_lum(li, qy.p, m20);
-                let lv = tr.level + 1u;
-                ca_stack[sp] = CaTri(tr.a, m01, m20, vec3f(tr.l.x, l01.x, l20.x), vec3f(tr.w.x, l01.y, l20.y), lv);
-                ca_stack[sp + 1u] = CaTri(m01, tr.b, m12, vec3f(l01.x, tr.l.y, l12.x), vec3f(l01.y, tr.w.y, l12.y), lv);
-                ca_stack[sp + 2u] = CaTri(m20, m12, tr.c, vec3f(l20.x, l12.x, tr.l.z), vec3f(l20.y, l12.y, tr.w.z), lv);
-                ca_stack[sp + 3u] = CaTri(m01, m12, m20, vec3f(l01.x, l12.x, l20.x), vec3f(l01.y, l12.y, l20.y), lv);
-                sp = sp + 4u;
-            } else {
-                e = e + ca_lbar(tr.l, tr.w) * psa;
+        let b = ca_edge(ca_nu[i], ca_nu[j], qy.n);
+        let tr = ca_finish(CaTri(uq, ca_nu[i], ca_nu[j], vec3f(lq.x, ca_nl[i].x, ca_nl[j].x), vec3f(lq.y, ca_nl[i].y, ca_nl[j].y),
+            vec3f(ca_rad[i].x, b.x, -ca_rad[j].x), vec3f(ca_rad[i].y, b.y, ca_rad[j].y), 0.0, 0.0), qy.n);
+        e0 = e0 + tr.est;
+        ca_tris[nt] = tr;
+        nt = nt + 1u;
+    }
+    let lim = lookups + METHOD_VARIANT * nt;
+    let abs_tol = CA_REL_TOL * e0;
+    var nc = 0u;
+    loop {
+        if (!(lookups < lim && nt < CA_MAX_TRIS)) {
+            break;
+        }
+        var bi = 0u;
+        var bv = -1.0;
+        for (var i = 0u; i < nt; i = i + 1u) {
+            if (ca_tris[i].ind > bv) {
+                bv = ca_tris[i].ind;
+                bi = i;
             }
         }
+        if (!(bv > abs_tol)) {
+            break;
+        }
+        var t = ca_tris[bi];
+        // the edge with the largest luminance difference × angle becomes a→b
+        let w0 = abs(t.l.x - t.l.y) * t.th.x;
+        let w1 = abs(t.l.y - t.l.z) * t.th.y;
+        let w2 = abs(t.l.z - t.l.x) * t.th.z;
+        if (!(w0 >= w1 && w0 >= w2)) {
+            t = ca_rot(t);
+            if (!(w1 >= w2)) {
+                t = ca_rot(t);
+            }
+        }
+        let s = t.ua + t.ub;
+        let sl = length(s);
+        var um = vec3f(0.0, 0.0, 0.0);
+        if (sl > 0.0) {
+            um = s / sl;
+        }
+        var lm = vec2f(0.0, 0.0);
+        var found = false;
+        for (var k = 0u; k < nc; k = k + 1u) {
+            if (all(ca_mid_u[k] == um)) {
+                lm = ca_mid_l[k];
+                found = true;
+                break;
+            }
+        }
+        if (!found) {
+            if (sl > 0.0) {
+                lm = ca_look(li, um);
+            }
+            lookups = lookups + 1u;
+            if (nc < CA_MID_CACHE) {
+                ca_mid_u[nc] = um;
+                ca_mid_l[nc] = lm;
+                nc = nc + 1u;
+            }
+        }
+        let emc = ca_edge(um, t.uc, qy.n);
+        let half = 0.5 * t.t.x;
+        let hth = 0.5 * t.th.x;
+        // (a, m, c): edges a→m, m→c, c→a; (m, b, c): edges m→b, b→c, c→m
+        ca_tris[bi] = ca_finish(CaTri(t.ua, um, t.uc, vec3f(t.l.x, lm.x, t.l.z), vec3f(t.w.x, lm.y, t.w.z),
+            vec3f(half, emc.x, t.t.z), vec3f(hth, emc.y, t.th.z), 0.0, 0.0), qy.n);
+        ca_tris[nt] = ca_finish(CaTri(um, t.ub, t.uc, vec3f(lm.x, t.l.y, t.l.z), vec3f(lm.y, t.w.y, t.w.z),
+            vec3f(half, t.t.y, -emc.x), vec3f(hth, t.th.y, emc.y), 0.0, 0.0), qy.n);
+        nt = nt + 1u;
+    }
+    var e = 0.0;
+    for (var i = 0u; i < nt; i = i + 1u) {
+        e = e + ca_tris[i].est;
     }
     return e;
 }

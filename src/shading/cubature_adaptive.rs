@@ -45,7 +45,7 @@ use super::{COS_OUT_MIN, Query};
 use glam::DVec3;
 
 /// Relative luminance contrast of a triangle's corners above which it is a candidate for a split.
-pub const SPLIT_CONTRAST: f64 = 0.3;
+pub const SPLIT_CONTRAST: f64 = 0.1;
 /// Splitting stops when the largest indicator is below this fraction of the unsplit estimate E₀.
 pub const SPLIT_REL_TOL: f64 = 0.03;
 /// A triangle one of whose edges spans more than this angle (rad) seen from p is a candidate
@@ -200,7 +200,12 @@ pub fn eval_params(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f6
         let (lm, cm) = match cache[..nc].iter().find(|e| e.0 == um) {
             Some(e) => (e.1, e.2),
             None => {
-                let v = if um == DVec3::ZERO { (0.0, 0.0) } else { look(um, &mut lookups) };
+                let v = if um == DVec3::ZERO {
+                    lookups += 1;
+                    (0.0, 0.0)
+                } else {
+                    look(um, &mut lookups)
+                };
                 if nc < MID_CACHE {
                     cache[nc] = (um, v.0, v.1);
                     nc += 1;
