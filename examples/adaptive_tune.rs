@@ -43,7 +43,6 @@ struct Node {
 
 struct Tri {
     v: [usize; 3],
-    p: f64,
     est: f64,
     ind: f64,
 }
@@ -104,7 +103,7 @@ impl Ev<'_> {
                 ind = ind.max(est);
             }
         }
-        Tri { v, p, est, ind }
+        Tri { v, est, ind }
     }
     fn mid(&self, a: usize, b: usize) -> DVec3 {
         let (xa, xb) = (self.nodes[a].x, self.nodes[b].x);
@@ -212,7 +211,7 @@ type F = Box<dyn Fn(&Query) -> (f64, u32)>;
 fn variants() -> Vec<(String, F)> {
     let mut v: Vec<(String, F)> = Vec::new();
     v.push(("cubature".into(), Box::new(|q| (cubature::eval(q, cubature::Weighting::Eq10), 0))));
-    for l in [0, 1, 2, 3, 4, 12] {
+    for l in [0, 1, 2, 3, 4] {
         v.push((format!("lib:{l}"), Box::new(move |q| cubature_adaptive::eval_with(q, l))));
     }
     for w in [W::Mean, W::CosOut, W::CosIn] {

@@ -9,13 +9,15 @@
 // that triangle at the angular midpoint u_m = normalize(uₐ + u_b) of its edge with the largest
 // |Lₐ − L_b|·Θ; each half edge keeps half the cut edge's term and angle, the new edge u_m→u_c is
 // computed once for both halves, and the lookup at u_m is shared with a neighbour that cuts the same
-// edge. At most CA_MAX_TRIS triangles.
+// edge. At most CA_MAX_TRIS triangles: 24 here, 64 in the CPU specification (MAX_TRIANGLES) — with
+// 64 lavapipe's shader compiler takes more than 15 minutes (42 s at 24, 84 s at 32, measured with
+// tests/gpu_adaptive_auto.rs); the two differ only where more than 24 triangles would be made.
 const CA_COS_OUT_MIN: f32 = 1e-6;
 const CA_SPLIT: f32 = 0.1;
 const CA_REL_TOL: f32 = 0.03;
 const CA_SPAN: f32 = 0.35;
 const CA_SMALL_CHORD: f32 = 0.02;
-const CA_MAX_TRIS: u32 = 64u;
+const CA_MAX_TRIS: u32 = 24u;
 const CA_MID_CACHE: u32 = 16u;
 
 struct CaTri {
@@ -30,7 +32,7 @@ struct CaTri {
     ind: f32,
 };
 
-var<private> ca_tris: array<CaTri, 64>;
+var<private> ca_tris: array<CaTri, 24>;
 // Per clipped vertex: its direction, (L, c), and the radial edge term q→v (term, angle).
 var<private> ca_nu: array<vec3f, 34>;
 var<private> ca_nl: array<vec2f, 34>;

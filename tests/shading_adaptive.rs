@@ -49,3 +49,31 @@ fn near_field_nrmse_well_below_cubature() {
     assert!(sum_a <= 0.5 * sum_c, "cubature-adaptive {sum_a} vs cubature {sum_c}");
     assert!(sum_a2 <= sum_a * 1.05, "two levels {sum_a2} worse than one {sum_a}");
 }
+
+#[test]
+fn level_zero_is_dotout_and_the_budget_bounds_the_lookups() {
+    use polylight::shading::{Query, cubature_adaptive};
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut split_seen = false;
+    for f in ["tight_focused.ies", "eulumdat-luminance_sample_06.ldt"] {
+        let ph = Arc::new(Photometry::load(&root.join("tests/data").join(f)).expect(f));
+        let lum = sets::posed(&ph);
+        for (p, n) in sets::near_field_set(&lum, 24, 9) {
+            let d = shading::illuminance(Method::CubatureDotout, &lum, p, n);
+            let a0 = shading::illuminance(Method::CubatureAdaptive { levels: 0 }, &lum, p, n);
+            assert!((a0 - d).abs() <= 1e-9 * d.abs().max(1e-300), "{f}: level 0 {a0} vs dot-out {d}");
+            let q = Query::new(&lum, p, n).unwrap();
+            let (_, l0) = cubature_adaptive::eval_with(&q, 0);
+            // level 0: one lookup per node of the fan (q and the clipped vertices)
+            assert!(l0 as usize <= q.clipped.len() + 1, "{f}: {l0} lookups for {} nodes", q.clipped.len() + 1);
+            let tris = polylight::shading::geometry::fan(q.q, &q.clipped, lum.nadir).len() as u32;
+            for levels in 1..=cubature_adaptive::MAX_LEVELS {
+                let (e, l) = cubature_adaptive::eval_with(&q, levels);
+                assert!(e.is_finite() && e >= 0.0);
+                assert!(l >= l0 && l <= l0 + levels * tris, "{f}: level {levels}: {l} lookups, base {l0}, {tris} triangles");
+                split_seen |= l > l0;
+            }
+        }
+    }
+    assert!(split_seen, "no point was refined");
+}

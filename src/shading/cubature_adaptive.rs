@@ -40,7 +40,8 @@
 //! agrees with the edge sum to O(θ²) ≈ 4e-4 relative (cos θ_in is linear in ω: the mean of its corners
 //! is its mean over the planar triangle, and the spherical one differs from it at second order in the
 //! triangle's angular size θ).
-//! The WGSL twin (`shaders/cubature_adaptive.wgsl`) runs the same steps with fixed arrays.
+//! The WGSL twin (`shaders/cubature_adaptive.wgsl`) runs the same steps with fixed arrays (at most
+//! [`GPU_MAX_TRIANGLES`] triangles: it differs from this where more would be made).
 use super::{COS_OUT_MIN, Query};
 use glam::DVec3;
 
@@ -55,8 +56,10 @@ pub const SPLIT_SPAN: f64 = 0.35;
 /// `cubature-adaptive:N` selects N (0 to [`MAX_LEVELS`]).
 pub const DEFAULT_LEVELS: u32 = 1;
 pub const MAX_LEVELS: u32 = 4;
-/// Most triangles the refinement keeps (the WGSL twin's array size).
+/// Most triangles the refinement keeps. The WGSL twin keeps at most [`GPU_MAX_TRIANGLES`]: a private
+/// array of 64 triangles takes lavapipe's shader compiler more than 15 minutes (42 s at 24).
 pub const MAX_TRIANGLES: usize = 64;
+pub const GPU_MAX_TRIANGLES: usize = 24;
 /// Most midpoint lookups remembered for sharing between neighbours.
 pub const MID_CACHE: usize = 16;
 /// Chord (≈ angle, rad) below which every edge of a triangle must lie for the WGSL twin to take its
@@ -128,7 +131,7 @@ pub fn eval_params(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f6
     let a_inv = 1.0 / lum.area_m2;
     let n = q.n;
     let mut lookups = 0u32;
-    let mut look = |u: DVec3, lookups: &mut u32| -> (f64, f64) {
+    let look = |u: DVec3, lookups: &mut u32| -> (f64, f64) {
         *lookups += 1;
         let i = lum.intensity_towards(-u);
         let c = u.dot(lum.nadir).abs().max(COS_OUT_MIN);
