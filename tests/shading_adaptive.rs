@@ -82,3 +82,20 @@ fn level_zero_is_dotout_and_the_budget_bounds_the_lookups() {
     }
     assert!(split_seen, "no point was refined");
 }
+
+#[test]
+fn work_plane_eavg_within_one_percent_where_cubature_misses_it() {
+    // the bench's work plane (the luminaire 2 m above a 4 m × 4 m plane, 9 × 9 points); cubature
+    // misses these four by 1.7–2.9 % (docs/benchmarks.md)
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    for f in ["tight_focused.ies", "eulumdat-luminance_sample_06.ldt", "eulumdat-analysis_sample_20.ldt", "pear.ies"] {
+        let ph = Arc::new(Photometry::load(&root.join("tests/data").join(f)).expect(f));
+        let (lum, pts) = polylight::bench::run::work_plane(&ph, 9);
+        let sum = |m: Method| -> f64 { pts.iter().map(|(p, n)| shading::illuminance(m, &lum, *p, *n)).sum() };
+        let r = sum(Method::Reference);
+        let (c, a) = (sum(Method::Cubature), sum(Method::CubatureAdaptive { levels: 1 }));
+        let (ec, ea) = ((c - r).abs() / r, (a - r).abs() / r);
+        eprintln!("{f}: work-plane Eavg error cubature {:.2} %, cubature-adaptive {:.2} %", 100.0 * ec, 100.0 * ea);
+        assert!(ea <= 0.01, "{f}: cubature-adaptive Eavg off by {:.2} %", 100.0 * ea);
+    }
+}
