@@ -76,7 +76,8 @@ pub enum Method {
     /// Glossy: the converged luminance with the full GGX BRDF ([`specular_reference`]); its
     /// illuminance is that of `reference`.
     SpecularReference,
-    /// Exact projected solid angle per fan triangle, subdivided where the luminance varies (issue 6).
+    /// Exact projected solid angle per fan triangle, refined by greedy bisection where the luminance
+    /// varies, with `levels` extra profile lookups per fan triangle (issue 6, [`cubature_adaptive`]).
     CubatureAdaptive { levels: u32 },
     /// Per luminaire and point the cheapest method within 1 % (issue 6, [`auto`]).
     Auto,
