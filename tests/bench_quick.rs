@@ -1,6 +1,7 @@
 //! `polylight bench --quick` (issue 6, item 6): it runs, and its outputs are complete and finite —
 //! every method × case row with the issue's fields, the CSV with the same rows, the charts and the
-//! report. Never speed (that is the bench's job, not a test's).
+//! report, the glossy rows of issue 7 (item 7) among them. Never speed (that is the bench's job, not
+//! a test's).
 use std::path::PathBuf;
 
 const FIELDS: [&str; 13] = ["method", "luminaire", "case", "width", "height", "ms", "timer", "evals_per_s", "nrmse", "max_rel", "adapter", "date", "commit"];
@@ -41,8 +42,34 @@ fn quick_bench_outputs_are_complete_and_finite() {
             assert!(!r[f].as_str().unwrap_or("").is_empty(), "{f} empty in {r}");
         }
     }
+    // the glossy cases (issue 7, item 7): every quick luminaire in the near-field glossy and specular
+    // cases, the glossy room on the GPU with point as the time base
+    let lums: Vec<String> = rows.iter().filter(|r| r["case"] == "near-field").map(|r| r["luminaire"].as_str().unwrap().to_string()).collect::<std::collections::BTreeSet<_>>().into_iter().collect();
+    assert_eq!(lums.len(), 3, "{lums:?}");
+    let find = |case: &str, m: &str, lum: Option<&str>| rows.iter().find(|r| r["case"] == case && r["method"] == m && lum.is_none_or(|l| r["luminaire"] == l)).cloned();
+    for l in &lums {
+        for (case, m) in [
+            ("near-field-glossy", "cubature+ltc"),
+            ("near-field-glossy", "cubature"),
+            ("near-field-glossy", "specular-reference"),
+            ("near-field-specular", "cubature+ltc"),
+            ("near-field-specular", "specular-reference"),
+        ] {
+            let r = find(case, m, Some(l)).unwrap_or_else(|| panic!("no {m} row in {case} for {l}"));
+            assert_eq!(r["device"], "cpu", "{r}");
+            assert!(r["points"].as_u64().unwrap() > 0, "no lit points: {r}");
+        }
+        // the specular term makes the luminance closer to the reference than the diffuse ρE/π alone
+        let (a, b) = (find("near-field-glossy", "cubature+ltc", Some(l)).unwrap(), find("near-field-glossy", "cubature", Some(l)).unwrap());
+        assert!(a["nrmse"].as_f64().unwrap() < b["nrmse"].as_f64().unwrap(), "cubature+ltc not better than diffuse-only cubature:\n{a}\n{b}");
+    }
+    for m in ["point", "cubature", "cubature+ltc", "specular-reference"] {
+        let r = find("office-glossy", m, None).unwrap_or_else(|| panic!("no {m} row in office-glossy"));
+        assert_eq!(r["device"], "gpu", "{r}");
+        assert!(r["points"].as_u64().unwrap() > 0, "no lit pixels: {r}");
+    }
     // reference against itself is exact on the CPU cases
-    for r in rows.iter().filter(|r| r["method"] == "reference" && r["device"] == "cpu") {
+    for r in rows.iter().filter(|r| (r["method"] == "reference" || r["method"] == "specular-reference") && r["device"] == "cpu") {
         assert_eq!(r["nrmse"].as_f64().unwrap(), 0.0, "{r}");
     }
     let csv = std::fs::read_to_string(out.join("results.csv")).unwrap();
@@ -50,12 +77,13 @@ fn quick_bench_outputs_are_complete_and_finite() {
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(&header[..13], &FIELDS[..]);
     assert_eq!(lines.count(), rows.len());
-    for png in ["error_vs_time_cpu.png", "error_vs_time_gpu.png", "difference_near_field.png", "sweep_distance.png", "sweep_angle.png"] {
+    for png in ["error_vs_time_cpu.png", "error_vs_time_gpu.png", "difference_near_field.png", "sweep_distance.png", "sweep_angle.png", "error_vs_time_glossy_cpu.png", "error_vs_time_glossy_gpu.png"] {
         let b = std::fs::read(out.join(png)).unwrap_or_default();
         assert!(b.len() > 1000 && b.starts_with(b"\x89PNG"), "{png} missing or empty");
     }
     let md = std::fs::read_to_string(out.join("benchmarks.md")).unwrap();
     assert!(md.contains("polylight bench --quick") && md.contains("llvmpipe") || md.contains("GPU adapter: **"), "report without provenance");
+    assert!(md.contains("Time ratio `cubature+ltc` / `point`") && md.contains("× in office-glossy at 64×36"), "report without the glossy time ratio");
     let sw: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("sweeps.json")).unwrap()).unwrap();
     for c in sw["distance"].as_array().unwrap().iter().chain(sw["angle"].as_array().unwrap()) {
         assert!(c["rel"].as_array().unwrap().iter().all(|v| v.as_f64().is_some_and(|x| x.is_finite())), "{c}");

@@ -4,4 +4,6 @@ pub mod sets;
 pub mod sweeps;
 pub mod charts;
 #[cfg(not(target_arch = "wasm32"))]
+pub mod glossy;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod run;

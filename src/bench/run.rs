@@ -2,6 +2,7 @@
 //! the Markdown report. CPU cases use one thread; GPU cases the headless device (lavapipe without a
 //! GPU). See docs/benchmarks.md for what each case and field means.
 use super::charts;
+use super::glossy;
 use super::sets::{self, Errors};
 use super::sweeps;
 use crate::gpu::Renderer;
@@ -26,6 +27,9 @@ pub struct Options {
     pub sizes: Option<Vec<(u32, u32)>>,
     /// Timed GPU frames per method and size (default: 10 with timestamps, 30 without).
     pub frames: Option<u32>,
+    /// Only these photometric files (names as in tests/data or ../shared/photometry); None: all
+    /// (`--quick`: [`QUICK_FILES`]).
+    pub luminaires: Option<Vec<String>>,
 }
 
 /// One result row; the first 13 fields are the issue's, the rest extra.
@@ -141,6 +145,28 @@ struct Ctx {
     commit: String,
     rows: Vec<Row>,
     notes: Vec<String>,
+    /// The near-field glossy errors by roughness and view, per luminaire ([`glossy::breakdown`]).
+    glossy_nf: Vec<(String, Vec<(usize, usize, Errors, Errors, Errors)>)>,
+    /// The glossy rooms' reference and twin checks.
+    glossy_gpu: Vec<GlossyCheck>,
+}
+
+/// What the glossy rooms' report states about the GPU `specular-reference` it compares against.
+struct GlossyCheck {
+    room: String,
+    /// Frames accumulated and the estimated MC noise of their mean (half against half).
+    frames: u32,
+    noise: Errors,
+    /// At `sampled` pixels: the GPU `specular-reference` against the CPU one (`cpu_strata`² samples
+    /// per set), and the GPU `cubature+ltc` against its CPU twin.
+    ref_vs_cpu: Errors,
+    ltc_vs_cpu: Errors,
+    /// The specular term alone over the frame: `cubature+ltc`'s against the reference's, and the
+    /// reference's noise estimate.
+    spec_err: Errors,
+    spec_noise: Errors,
+    sampled: usize,
+    cpu_strata: usize,
 }
 
 impl Ctx {
@@ -261,39 +287,46 @@ struct GpuRoom {
     scene: Scene,
 }
 
+type Timer = (wgpu::QuerySet, wgpu::Buffer, wgpu::Buffer);
+
+/// Accumulates one more frame of the current method and times it: the illuminance pass's
+/// timestamps when `qs` is given, else submit-to-done wall time. Returns ms.
+fn timed_frame(r: &mut Renderer, qs: Option<&Timer>) -> Result<f64, String> {
+    let t0 = Instant::now();
+    r.accumulate(1)?;
+    let dev = r.device().clone();
+    if let Some((q, resolve, read)) = qs {
+        let mut enc = dev.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("timestamps") });
+        enc.resolve_query_set(q, 0..2, resolve, 0);
+        enc.copy_buffer_to_buffer(resolve, 0, read, 0, 16);
+        r.queue().submit([enc.finish()]);
+        read.slice(..).map_async(wgpu::MapMode::Read, |_| {});
+        dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
+        let ticks: [u64; 2] = {
+            let data = read.slice(..).get_mapped_range().map_err(|e| format!("{e:?}"))?;
+            let v: &[u64] = bytemuck::cast_slice(&data);
+            [v[0], v[1]]
+        };
+        read.unmap();
+        let period = r.queue().get_timestamp_period() as f64;
+        Ok(ticks[1].saturating_sub(ticks[0]) as f64 * period * 1e-6)
+    } else {
+        dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
+        Ok(t0.elapsed().as_secs_f64() * 1e3)
+    }
+}
+
 /// Times the illuminance pass of `m`: `frames` frames after `warm` warm-up frames, each recomputed
 /// from scratch; timestamp queries when the device has them, else submit-to-done wall time. Returns
 /// (median ms, timer name).
-fn gpu_time(r: &mut Renderer, m: Method, qs: Option<&(wgpu::QuerySet, wgpu::Buffer, wgpu::Buffer)>, warm: u32, frames: u32) -> Result<(f64, &'static str), String> {
+fn gpu_time(r: &mut Renderer, m: Method, qs: Option<&Timer>, warm: u32, frames: u32) -> Result<(f64, &'static str), String> {
     r.set_method(m);
     let mut times = Vec::new();
     for f in 0..warm + frames {
         r.reset();
-        let t0 = Instant::now();
-        r.accumulate(1)?;
-        let dev = r.device().clone();
-        if let Some((q, resolve, read)) = qs {
-            let mut enc = dev.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("timestamps") });
-            enc.resolve_query_set(q, 0..2, resolve, 0);
-            enc.copy_buffer_to_buffer(resolve, 0, read, 0, 16);
-            r.queue().submit([enc.finish()]);
-            read.slice(..).map_async(wgpu::MapMode::Read, |_| {});
-            dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
-            let ticks: [u64; 2] = {
-                let data = read.slice(..).get_mapped_range().map_err(|e| format!("{e:?}"))?;
-                let v: &[u64] = bytemuck::cast_slice(&data);
-                [v[0], v[1]]
-            };
-            read.unmap();
-            let period = r.queue().get_timestamp_period() as f64;
-            if f >= warm {
-                times.push(ticks[1].saturating_sub(ticks[0]) as f64 * period * 1e-6);
-            }
-        } else {
-            dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
-            if f >= warm {
-                times.push(t0.elapsed().as_secs_f64() * 1e3);
-            }
+        let ms = timed_frame(r, qs)?;
+        if f >= warm {
+            times.push(ms);
         }
     }
     times.sort_by(|a, b| a.partial_cmp(b).unwrap());
@@ -301,7 +334,8 @@ fn gpu_time(r: &mut Renderer, m: Method, qs: Option<&(wgpu::QuerySet, wgpu::Buff
     Ok((times[times.len() / 2], timer))
 }
 
-fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], sizes: &[(u32, u32)], quick: bool, frames_opt: Option<u32>, log: &mut dyn FnMut(&str)) -> Result<(), String> {
+#[allow(clippy::too_many_arguments)]
+fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: &[GpuRoom], sizes: &[(u32, u32)], quick: bool, frames_opt: Option<u32>, log: &mut dyn FnMut(&str)) -> Result<(), String> {
     let (device, queue, desc, granted) = crate::gpu::native::headless_device_with(wgpu::Features::TIMESTAMP_QUERY)?;
     cx.adapter = desc.clone();
     log(&format!("adapter: {desc}"));
@@ -378,7 +412,209 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], sizes: &[(u32,
             }
         }
     }
+    gpu_glossy(cx, &mut r, qs.as_ref(), glossy_rooms, sizes, quick, frames_opt, log)
+}
+
+/// Per pixel luminance towards the camera (cd/m²) of the renderer's current accumulation: ρE/π with
+/// ρ = the G-buffer's reflectance, plus the specular accumulator (0 for the diffuse methods); 0 where
+/// no surface is seen.
+fn frame_luminance(r: &Renderer, gp: &[[f32; 4]]) -> Result<Vec<f64>, String> {
+    let e = pollster::block_on(r.read_illuminance())?;
+    let s = pollster::block_on(r.read_specular())?;
+    Ok(gp.iter().zip(e.iter().zip(&s)).map(|(g, (e, s))| if g[3] >= 0.0 { g[3] as f64 * *e as f64 / std::f64::consts::PI + *s as f64 } else { 0.0 }).collect())
+}
+
+/// The methods of the glossy rooms: `point` (the time base), `cubature` (diffuse only, for contrast)
+/// and `cubature+ltc`; `specular-reference` is what they are measured against.
+pub const GLOSSY_GPU_METHODS: [Method; 3] = [Method::Point, Method::Cubature, Method::CubatureLtc];
+
+/// The glossy rooms (issue 7, item 7). Accuracy at the first size: per pixel luminance towards the
+/// camera (`frame_luminance`) of each method against `specular-reference` accumulated on the GPU —
+/// frames in doublings (2, 4, 8, … ≤ 1024; `--quick`: 2) while the next doubling fits a 60 s budget,
+/// its MC noise estimated from the mean of the first half against the second (their difference has
+/// twice the variance of a half, four times that of the whole mean: noise = |first − second|/2). Its
+/// row's `nrmse`/`mean_rel`/`max_rel` are that noise estimate and its `ms` the median of its frames.
+/// At sampled pixels the GPU reference and `cubature+ltc` are also checked against their CPU twins
+/// (notes in the report), and the CPU twins give `evals_per_s`. Speed: each method's pass timed as
+/// [`gpu_time`] at every size (the 24-luminaire room at the first size only).
+#[allow(clippy::too_many_arguments)]
+fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRoom], sizes: &[(u32, u32)], quick: bool, frames_opt: Option<u32>, log: &mut dyn FnMut(&str)) -> Result<(), String> {
+    let timer = if qs.is_some() { "timestamp" } else { "wall" };
+    for room in rooms {
+        let (w0, h0) = sizes[0];
+        r.resize(w0, h0)?;
+        r.set_scene(&room.scene)?;
+        r.set_method(Method::Point);
+        r.reset();
+        r.accumulate(1)?;
+        let (gp, gn) = pollster::block_on(r.read_gbuffer())?;
+        let mut lum_of = Vec::new();
+        for m in GLOSSY_GPU_METHODS {
+            r.set_method(m);
+            r.reset();
+            r.accumulate(1)?;
+            lum_of.push(frame_luminance(r, &gp)?);
+        }
+        // the GPU reference, in doublings
+        let t0 = Instant::now();
+        let (budget_s, max_frames) = if quick { (0.0, 2u32) } else { (60.0, 1024) };
+        r.set_method(Method::SpecularReference);
+        r.reset();
+        let mut ref_ms = vec![timed_frame(r, qs)?];
+        let mut first = frame_luminance(r, &gp)?;
+        let mut first_spec = pollster::block_on(r.read_specular())?;
+        let mut k = 1u32;
+        let all = loop {
+            for _ in 0..k {
+                ref_ms.push(timed_frame(r, qs)?);
+            }
+            let all = frame_luminance(r, &gp)?;
+            let all_spec = pollster::block_on(r.read_specular())?;
+            k *= 2;
+            // the next doubling costs about as much as everything so far
+            if 2 * k > max_frames || 2.0 * t0.elapsed().as_secs_f64() > budget_s {
+                break (all, all_spec);
+            }
+            first = all;
+            first_spec = all_spec;
+        };
+        let (all, all_spec) = all;
+        // second half = 2·all − first, so the noise estimate of the mean, (first − second)/2, is first − all
+        let noise = sets::errors(&first, &all);
+        log(&format!("{}: GPU specular-reference {k} frames in {:.1} s, noise NRMSE {:.4}", room.name, t0.elapsed().as_secs_f64(), noise.nrmse));
+        let errs: Vec<Errors> = lum_of.iter().map(|v| sets::errors(v, &all)).collect();
+        // the specular term alone: cubature+ltc's against the reference's
+        r.set_method(Method::CubatureLtc);
+        r.reset();
+        r.accumulate(1)?;
+        let f64s = |v: Vec<f32>| v.into_iter().map(|x| x as f64).collect::<Vec<f64>>();
+        let ltc_spec = f64s(pollster::block_on(r.read_specular())?);
+        let all_spec = f64s(all_spec);
+        let spec_err = sets::errors(&ltc_spec, &all_spec);
+        let spec_noise = sets::errors(&f64s(first_spec), &all_spec);
+
+        // sampled pixels: CPU throughput and the CPU twins
+        let mats = room.scene.triangle_materials();
+        let eye = room.scene.camera.position;
+        // (the CPU reference costs ~ pixels × luminaires: a coarser grid for many luminaires)
+        let (sx, sy) = if quick { (8, 5) } else if room.scene.luminaires.len() > 8 { (12, 7) } else { (24, 14) };
+        let mut idx = Vec::new();
+        for j in 0..sy {
+            for i in 0..sx {
+                let (x, y) = ((i * w0 as usize + w0 as usize / 2) / sx, (j * h0 as usize + h0 as usize / 2) / sy);
+                let k = y * w0 as usize + x;
+                if gp[k][3] >= 0.0 {
+                    idx.push(k);
+                }
+            }
+        }
+        let pts: Vec<(DVec3, DVec3, crate::shading::ggx::Material)> = idx
+            .iter()
+            .map(|&k| {
+                let ti = gn[k][3].max(0.0) as usize;
+                let mut m = mats.get(ti).copied().unwrap_or_default();
+                m.albedo = gp[k][3] as f64;
+                (d3(gp[k]), d3(gn[k]), m)
+            })
+            .collect();
+        let lums: Vec<(&Luminaire, f64)> = room.scene.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+        let evals = (pts.len() * lums.len()) as f64;
+        let mut eps = Vec::new();
+        let mut cpu_ltc = Vec::new();
+        for m in GLOSSY_GPU_METHODS {
+            let t1 = Instant::now();
+            let mut reps = 0;
+            let v = loop {
+                let v: Vec<f64> = pts.iter().map(|(p, n, mat)| lums.iter().map(|(l, d)| d * shading::luminance(m, l, *p, *n, eye, mat)).sum()).collect();
+                reps += 1;
+                if quick || t1.elapsed().as_secs_f64() >= 0.05 {
+                    break v;
+                }
+            };
+            eps.push(evals * reps as f64 / t1.elapsed().as_secs_f64().max(1e-12));
+            if m == Method::CubatureLtc {
+                cpu_ltc = v;
+            }
+        }
+        let strata = if quick { 8 } else { shading::specular_reference::STRATA };
+        let t1 = Instant::now();
+        let cpu_ref: Vec<f64> = pts.iter().map(|(p, n, mat)| lums.iter().map(|(l, d)| d * glossy::reference_luminance(l, *p, *n, eye, mat, strata).0).sum()).collect();
+        let ref_eps = evals / t1.elapsed().as_secs_f64().max(1e-12);
+        let pick = |v: &[f64]| idx.iter().map(|&k| v[k]).collect::<Vec<f64>>();
+        let ltc_i = GLOSSY_GPU_METHODS.iter().position(|m| *m == Method::CubatureLtc).unwrap();
+        let check = GlossyCheck {
+            room: room.name.clone(),
+            frames: k,
+            noise,
+            ref_vs_cpu: sets::errors(&pick(&all), &cpu_ref),
+            ltc_vs_cpu: sets::errors(&pick(&lum_of[ltc_i]), &cpu_ltc),
+            spec_err,
+            spec_noise,
+            sampled: pts.len(),
+            cpu_strata: strata,
+        };
+        log(&format!(
+            "{}: at {} pixels GPU/CPU specular-reference NRMSE {:.4}, cubature+ltc {:.4} ({:.1} s)",
+            room.name,
+            check.sampled,
+            check.ref_vs_cpu.nrmse,
+            check.ltc_vs_cpu.nrmse,
+            t1.elapsed().as_secs_f64()
+        ));
+        cx.glossy_gpu.push(check);
+
+        for (si, &(w, h)) in sizes.iter().enumerate() {
+            if room.name != "office-glossy" && si > 0 {
+                continue;
+            }
+            r.resize(w, h)?;
+            r.set_scene(&room.scene)?;
+            for (mi, m) in GLOSSY_GPU_METHODS.iter().enumerate() {
+                let frames = if quick { 1 } else { frames_opt.unwrap_or(if qs.is_some() { 10 } else { 30 }) };
+                let warm = if quick { 0 } else { 1 };
+                let (ms, timer) = gpu_time(r, *m, qs, warm, frames)?;
+                log(&format!("{} {w}x{h} {:20} {ms:9.2} ms ({timer})", room.name, m.label()));
+                cx.row(m, &room.name, &room.name, (w, h), ms, timer, eps[mi], errs[mi], "gpu", 0.0);
+            }
+            if si == 0 {
+                let ms = median(ref_ms.clone());
+                log(&format!("{} {w}x{h} {:20} {ms:9.2} ms ({timer}, median of {} frames)", room.name, "specular-reference", ref_ms.len()));
+                cx.row(&Method::SpecularReference, &room.name, &room.name, (w, h), ms, timer, ref_eps, noise, "gpu", 0.0);
+            }
+        }
+    }
     Ok(())
+}
+
+/// Near-field points of the glossy set per luminaire (`--quick`, full).
+pub const GLOSSY_POINTS: (usize, usize) = (4, 24);
+
+/// The CPU glossy cases of one luminaire ([`glossy`]): rows `near-field-glossy` (`cubature+ltc`,
+/// `cubature` ρE/π, `specular-reference`) and `near-field-specular` (the specular term alone:
+/// `cubature+ltc`, `specular-reference`). The reference: `specular_reference::STRATA`² samples per
+/// MC set (`--quick`: 16², not converged, a completeness check only).
+fn near_field_glossy(cx: &mut Ctx, name: &str, lum: &Luminaire, quick: bool, min_s: f64) {
+    let n = if quick { GLOSSY_POINTS.0 } else { GLOSSY_POINTS.1 };
+    let pts = sets::near_field_set(lum, n, 0x676c_6f73);
+    let items = glossy::items(lum, &pts, quick);
+    let _ = crate::shading::ltc::LtcTable::builtin(); // loaded once, before the timing
+    let strata = if quick { 16 } else { shading::specular_reference::STRATA };
+    let o = glossy::evaluate(lum, &items, strata, min_s);
+    let ni = items.len();
+    let bad = [&o.ltc_total, &o.ltc_spec, &o.cub_total, &o.ref_total].iter().map(|v| v.iter().filter(|x| !(x.is_finite() && **x >= 0.0)).count()).sum::<usize>();
+    if bad > 0 {
+        cx.notes.push(format!("near-field-glossy {name}: {bad} non-finite or negative luminances"));
+    }
+    let eps = |t: f64| ni as f64 / t.max(1e-12);
+    let wh = (ni as u32, 1);
+    let c = "near-field-glossy";
+    cx.row(&Method::CubatureLtc, name, c, wh, o.t_ltc * 1e3, "wall", eps(o.t_ltc), sets::errors(&o.ltc_total, &o.ref_total), "cpu", 0.0);
+    cx.row(&Method::Cubature, name, c, wh, o.t_cub * 1e3, "wall", eps(o.t_cub), sets::errors(&o.cub_total, &o.ref_total), "cpu", 0.0);
+    cx.row(&Method::SpecularReference, name, c, wh, o.t_ref * 1e3, "wall", eps(o.t_ref), sets::errors(&o.ref_total, &o.ref_total), "cpu", 0.0);
+    let c = "near-field-specular";
+    cx.row(&Method::CubatureLtc, name, c, wh, o.t_ltc_spec * 1e3, "wall", eps(o.t_ltc_spec), sets::errors(&o.ltc_spec, &o.ref_spec), "cpu", 0.0);
+    cx.row(&Method::SpecularReference, name, c, wh, o.t_ref * 1e3, "wall", eps(o.t_ref), sets::errors(&o.ref_spec, &o.ref_spec), "cpu", 0.0);
+    cx.glossy_nf.push((name.to_string(), glossy::breakdown(&items, &o)));
 }
 
 fn d3(p: [f32; 4]) -> DVec3 {
@@ -395,14 +631,21 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
     let t_start = Instant::now();
     let root = repo_root();
     std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;
-    let mut cx = Ctx { adapter: "none".into(), date: utc_now(), commit: git_commit(&root), rows: Vec::new(), notes: Vec::new() };
+    let mut cx = Ctx { adapter: "none".into(), date: utc_now(), commit: git_commit(&root), rows: Vec::new(), notes: Vec::new(), glossy_nf: Vec::new(), glossy_gpu: Vec::new() };
     let methods = bench_methods();
     let (mut phs, notes) = sets::load_photometries(&root);
     for n in notes {
         log(&format!("note: {n}"));
         cx.notes.push(n);
     }
-    if o.quick {
+    if let Some(names) = &o.luminaires {
+        for n in names {
+            if !phs.iter().any(|(p, _)| p.eq_ignore_ascii_case(n)) {
+                return Err(format!("--luminaires: '{n}' is not a loaded photometric file of tests/data or ../shared/photometry"));
+            }
+        }
+        phs.retain(|(p, _)| names.iter().any(|n| n.eq_ignore_ascii_case(p)));
+    } else if o.quick {
         phs.retain(|(n, _)| QUICK_FILES.contains(&n.as_str()));
     }
     if phs.is_empty() {
@@ -420,6 +663,7 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
         let t0 = Instant::now();
         cpu_case(&mut cx, &methods, name, "near-field", &l1, &near, min_s);
         let nf = cx.rows.iter().rev().find(|r| r.case == "near-field" && r.method == "cubature").map(|r| r.nrmse).unwrap_or(0.0);
+        near_field_glossy(&mut cx, name, &lum, o.quick, min_s);
         if nf > hardest.0 {
             hardest = (nf, name.clone());
         }
@@ -447,13 +691,23 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
         }
         Err(e) => cx.notes.push(format!("standard room not loaded: {e}")),
     }
+    let mut glossy_rooms = Vec::new();
+    match Scene::load(&root.join("public/scenes/office_glossy.json")) {
+        Ok(s) => {
+            glossy_rooms.push(GpuRoom { name: "office-glossy".into(), scene: s.clone() });
+            if !o.quick {
+                glossy_rooms.push(GpuRoom { name: "office-glossy-24".into(), scene: office24(&s) });
+            }
+        }
+        Err(e) => cx.notes.push(format!("glossy room not loaded: {e}")),
+    }
     let sizes: Vec<(u32, u32)> = o.sizes.clone().unwrap_or_else(|| if o.quick { vec![(64, 36)] } else { vec![(1280, 720), (1920, 1080)] });
     if o.quick {
         rooms.truncate(1);
     }
     let gpu_methods: Vec<Method> = methods.iter().copied().filter(|m| crate::gpu::shaders::method_source(*m).is_some()).collect();
     let t_gpu = Instant::now();
-    if let Err(e) = gpu_cases(&mut cx, &gpu_methods, &rooms, &sizes, o.quick, o.frames, log) {
+    if let Err(e) = gpu_cases(&mut cx, &gpu_methods, &rooms, &glossy_rooms, &sizes, o.quick, o.frames, log) {
         log(&format!("GPU cases skipped: {e}"));
         cx.notes.push(format!("GPU cases skipped: {e}"));
     }
@@ -514,13 +768,37 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
     // Chart (a): error against time
     let labels_all: Vec<String> = methods.iter().map(|m| m.label()).collect();
     let mi = |r: &Row| labels_all.iter().position(|l| *l == r.method).unwrap_or(0);
-    let cpu_pts: Vec<(usize, f64, f64)> = cx.rows.iter().filter(|r| r.device == "cpu" && r.method != "reference").map(|r| (mi(r), 1e6 / r.evals_per_s, r.nrmse)).collect();
+    let cpu_pts: Vec<(usize, f64, f64)> = cx.rows.iter().filter(|r| r.device == "cpu" && r.method != "reference" && !is_glossy_case(&r.case)).map(|r| (mi(r), 1e6 / r.evals_per_s, r.nrmse)).collect();
     write_png(charts::error_vs_time("ERROR VS TIME, CPU (NEAR-FIELD, LIGHT-PLANE, WORK-PLANE)", "MICROSECONDS PER EVALUATION (ONE LUMINAIRE, ONE POINT)", "NRMSE", &labels_all, &cpu_pts), &o.out.join("error_vs_time_cpu.png"))?;
     // the first size: the one every room and method was timed at
     let big = sizes.first().copied().unwrap_or((0, 0));
-    let gpu_pts: Vec<(usize, f64, f64)> = cx.rows.iter().filter(|r| r.device == "gpu" && r.method != "reference" && (r.width, r.height) == big).map(|r| (mi(r), r.ms, r.nrmse)).collect();
+    let gpu_pts: Vec<(usize, f64, f64)> = cx.rows.iter().filter(|r| r.device == "gpu" && r.method != "reference" && !is_glossy_case(&r.case) && (r.width, r.height) == big).map(|r| (mi(r), r.ms, r.nrmse)).collect();
     let room_names: Vec<String> = rooms.iter().map(|r| r.name.to_uppercase()).collect();
     write_png(charts::error_vs_time(&format!("ERROR VS TIME, GPU {}X{} ({})", big.0, big.1, room_names.join(", ")), "MS PER FRAME (ILLUMINANCE PASS)", "NRMSE", &labels_all, &gpu_pts), &o.out.join("error_vs_time_gpu.png"))?;
+    // Glossy charts: luminance errors against specular-reference
+    let gl_cpu: Vec<(usize, f64, f64)> = cx
+        .rows
+        .iter()
+        .filter(|r| r.device == "cpu" && r.method != "specular-reference" && is_glossy_case(&r.case))
+        .map(|r| (if r.case == "near-field-specular" { 2 } else if r.method == "cubature+ltc" { 0 } else { 1 }, 1e6 / r.evals_per_s, r.nrmse))
+        .collect();
+    let gl_cpu_labels: Vec<String> = ["cubature+ltc", "cubature (diffuse only)", "cubature+ltc, specular term alone"].iter().map(|s| s.to_string()).collect();
+    write_png(
+        charts::error_vs_time("GLOSSY LUMINANCE: ERROR VS TIME, CPU (NEAR-FIELD-GLOSSY, NEAR-FIELD-SPECULAR)", "MICROSECONDS PER LUMINANCE EVALUATION (ONE LUMINAIRE)", "NRMSE VS SPECULAR-REFERENCE", &gl_cpu_labels, &gl_cpu),
+        &o.out.join("error_vs_time_glossy_cpu.png"),
+    )?;
+    let gl_labels: Vec<String> = GLOSSY_GPU_METHODS.iter().map(|m| m.label()).collect();
+    let gl_gpu: Vec<(usize, f64, f64)> = cx
+        .rows
+        .iter()
+        .filter(|r| r.device == "gpu" && is_glossy_case(&r.case) && (r.width, r.height) == big)
+        .filter_map(|r| gl_labels.iter().position(|l| *l == r.method).map(|i| (i, r.ms, r.nrmse)))
+        .collect();
+    let gl_names: Vec<String> = glossy_rooms.iter().map(|r| r.name.to_uppercase()).collect();
+    write_png(
+        charts::error_vs_time(&format!("GLOSSY LUMINANCE: ERROR VS TIME, GPU {}X{} ({})", big.0, big.1, gl_names.join(", ")), "MS PER FRAME (SHADING PASS)", "NRMSE VS SPECULAR-REFERENCE", &gl_labels, &gl_gpu),
+        &o.out.join("error_vs_time_glossy_gpu.png"),
+    )?;
 
     // Results
     std::fs::write(o.out.join("results.json"), serde_json::to_string_pretty(&cx.rows).unwrap()).map_err(|e| e.to_string())?;
@@ -534,6 +812,103 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
     }
     log(&format!("bench done in {:.1} s: {} rows in {}", t_start.elapsed().as_secs_f64(), cx.rows.len(), o.out.display()));
     Ok(cx.rows)
+}
+
+/// The glossy section of the report (issue 7, item 7).
+fn glossy_report(cx: &Ctx) -> String {
+    let rows = &cx.rows;
+    let mut s = String::new();
+    s += "## Glossy surfaces: `cubature+ltc` against `specular-reference` (issue 7)\n\n";
+    let rooms: Vec<String> = {
+        let mut v: Vec<String> = rows.iter().filter(|r| r.case.starts_with("office-glossy")).map(|r| r.case.clone()).collect();
+        v.dedup();
+        v
+    };
+    if rooms.is_empty() {
+        s += "No glossy GPU rows (see the notes).\n\n";
+    } else {
+        s += "GPU time per frame of the shading pass and the error of the luminance towards the camera over the lit pixels (same adapter, same frames):\n\n| room | size | method | ms | × point | NRMSE | mean rel | max rel |\n|---|---|---|---|---|---|---|---|\n";
+        let mut ratios = Vec::new();
+        for room in &rooms {
+            let mut sizes: Vec<(u32, u32)> = rows.iter().filter(|r| r.case == *room).map(|r| (r.width, r.height)).collect();
+            sizes.dedup();
+            for (w, h) in sizes {
+                let f = |m: &str| rows.iter().find(|r| r.case == *room && r.method == m && r.width == w && r.height == h);
+                let Some(p) = f("point") else { continue };
+                for m in ["point", "cubature", "cubature+ltc", "specular-reference"] {
+                    if let Some(r) = f(m) {
+                        let note = if m == "specular-reference" { " (its noise)" } else { "" };
+                        s += &format!("| {room} | {w}×{h} | `{m}` | {:.2} | {:.2} | {:.4}{note} | {:.4} | {:.3} |\n", r.ms, r.ms / p.ms, r.nrmse, r.mean_rel, r.max_rel);
+                    }
+                }
+                if let Some(c) = f("cubature+ltc") {
+                    ratios.push(format!("{:.2}× in {room} at {w}×{h}", c.ms / p.ms));
+                }
+            }
+        }
+        let worst = rows
+            .iter()
+            .filter(|r| r.case.starts_with("office-glossy") && r.method == "cubature+ltc")
+            .filter_map(|c| rows.iter().find(|p| p.case == c.case && p.method == "point" && (p.width, p.height) == (c.width, c.height)).map(|p| c.ms / p.ms))
+            .fold(0.0, f64::max);
+        s += &format!(
+            "\nTime ratio `cubature+ltc` / `point` (goal ≤ 6× on the same adapter): {} — {}.\n\n",
+            ratios.join(", "),
+            if worst <= 6.0 { "within the goal everywhere" } else { "**over the goal** where above 6×" }
+        );
+        for c in &cx.glossy_gpu {
+            s += &format!(
+                "- {}: GPU `specular-reference` over {} frames, estimated noise NRMSE {:.4} (mean rel {:.4}; half against half). The specular term alone over the frame: `cubature+ltc` NRMSE {:.4}, mean rel {:.4}, max rel {:.3} over {} lit pixels (the reference's noise there: NRMSE {:.4}). At {} sampled pixels, GPU against CPU (`specular-reference` with {}² samples per set): `specular-reference` NRMSE {:.4}, `cubature+ltc` NRMSE {:.2e}.\n",
+                c.room, c.frames, c.noise.nrmse, c.noise.mean_rel, c.spec_err.nrmse, c.spec_err.mean_rel, c.spec_err.max_rel, c.spec_err.lit, c.spec_noise.nrmse, c.sampled, c.cpu_strata, c.ref_vs_cpu.nrmse, c.ltc_vs_cpu.nrmse
+            );
+        }
+        s += "\n";
+    }
+    let get = |m: &str, case: &str| -> Vec<&Row> { rows.iter().filter(|r| r.method == m && r.case == case).collect() };
+    if !get("cubature+ltc", "near-field-glossy").is_empty() {
+        s += "Near-field glossy set (CPU), mean over luminaires:\n\n| case | method | NRMSE | mean rel | max rel | evals/s (median) |\n|---|---|---|---|---|---|\n";
+        for (case, m, what) in [
+            ("near-field-glossy", "cubature+ltc", ""),
+            ("near-field-glossy", "cubature", " (ρE/π, no specular)"),
+            ("near-field-glossy", "specular-reference", ""),
+            ("near-field-specular", "cubature+ltc", " (specular term)"),
+            ("near-field-specular", "specular-reference", " (specular term)"),
+        ] {
+            let v = get(m, case);
+            s += &format!(
+                "| {case} | `{m}`{what} | {:.4} | {:.4} | {:.3} | {:.3e} |\n",
+                mean(v.iter().map(|r| r.nrmse)),
+                mean(v.iter().map(|r| r.mean_rel)),
+                mean(v.iter().map(|r| r.max_rel)),
+                median(v.iter().map(|r| r.evals_per_s).collect())
+            );
+        }
+        s += "\nBy roughness and view (NRMSE, mean over luminaires; the errors over each subset's own lit points):\n\n| roughness | view | `cubature+ltc` specular term | `cubature+ltc` L | `cubature` ρE/π |\n|---|---|---|---|---|\n";
+        for ri in 0..glossy::ROUGHNESS.len() {
+            for vi in 0..glossy::VIEW_NAMES.len() {
+                let sel: Vec<&(usize, usize, Errors, Errors, Errors)> = cx.glossy_nf.iter().flat_map(|(_, b)| b.iter()).filter(|b| b.0 == ri && b.1 == vi).collect();
+                if sel.is_empty() {
+                    continue;
+                }
+                s += &format!(
+                    "| {} | {} | {:.4} | {:.4} | {:.4} |\n",
+                    glossy::ROUGHNESS[ri],
+                    glossy::VIEW_NAMES[vi],
+                    mean(sel.iter().map(|b| b.2.nrmse)),
+                    mean(sel.iter().map(|b| b.3.nrmse)),
+                    mean(sel.iter().map(|b| b.4.nrmse))
+                );
+            }
+        }
+        s += "\n";
+    }
+    s += "![glossy CPU](./error_vs_time_glossy_cpu.png)\n\n![glossy GPU](./error_vs_time_glossy_gpu.png)\n\n";
+    s
+}
+
+/// The glossy cases (luminance against `specular-reference`, not illuminance against `reference`).
+pub fn is_glossy_case(case: &str) -> bool {
+    case.starts_with("near-field-glossy") || case == "near-field-specular" || case.starts_with("office-glossy")
 }
 
 fn mean(v: impl Iterator<Item = f64>) -> f64 {
@@ -563,7 +938,9 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
     s += "- GPU sizes, frames: as the command says (defaults 1280×720 and 1920×1080, 10 timed frames with timestamps, 30 without; `office-24` at the first size only; the GPU `reference` (one frame) in `office` at the first size only).\n";
     s += "- `office`: the standard room `public/scenes/office.json` on the GPU; `office-24`: the same room with 24 luminaires (6 × 4 grid). Accuracy at sampled pixels against the CPU `reference` at the pixels' world points; `ms` = GPU time of the illuminance pass per frame (`timer`: `timestamp` = timestamp queries, median of the timed frames; `wall` = median submit-to-done wall time over 30 frames after warm-up).\n";
     s += "- CPU rows (`device` = cpu): `width` × `height` = the number of points, `ms` = wall time of one pass over them, `timer` = wall, `evals_per_s` = luminaire-point evaluations per second.\n";
-    s += "- `nrmse` = √(Σ(E − E_ref)²/Σ E_ref²); `mean_rel`, `max_rel` over the lit points (E_ref > 1 % of the case's largest).\n\n";
+    s += "- `near-field-glossy` (issue 7): per luminaire, near-field points seen by an eye — the mirror view of the direction to the polygon's closest point, and 30°, 70°, 88° from the normal on its side — on glossy materials (perceptual roughness 0.1, 0.3, 0.6; F₀ 0.04; albedo 0.5); the luminance towards the eye (cd/m²) of `cubature+ltc` and the diffuse-only ρE/π of `cubature` against `specular-reference` converged on the CPU (src/bench/glossy.rs). `near-field-specular`: the specular term alone (albedo 0). `evals_per_s` = luminance evaluations per second.\n";
+    s += "- `office-glossy`: `public/scenes/office_glossy.json` on the GPU (`office-glossy-24`: the same room with 24 luminaires, first size only): per pixel luminance towards the camera of `point`, `cubature` (ρE/π) and `cubature+ltc` against `specular-reference` accumulated on the GPU; the `specular-reference` row's errors are its own estimated MC noise.\n";
+    s += "- `nrmse` = √(Σ(E − E_ref)²/Σ E_ref²); `mean_rel`, `max_rel` over the lit points (E_ref > 1 % of the case's largest); the glossy cases the same with luminance for E.\n\n";
 
     s += "## cubature-adaptive against cubature (near-field set)\n\n";
     let ratio_stats = |m: &str, base: &str, case: &str| -> (f64, f64, f64, f64) {
@@ -629,6 +1006,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
             median(get(&l, "near-field").iter().map(|r| r.evals_per_s).collect())
         );
     }
+    s += &glossy_report(cx);
     s += "\n## Stability sweeps and the thresholds of `auto`\n\n";
     s += "Distance from which each method stays within 1 % (10 %) of `reference` for every sweep luminaire (× the luminaire's size; ∞: never within 0.01–100):\n\n| method | 1 % | 10 % |\n|---|---|---|\n";
     for ((m, k1), (_, k10)) in th1.iter().zip(th10) {

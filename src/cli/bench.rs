@@ -5,10 +5,12 @@
 //! `--quick`: three luminaires, 64×36 frames, few points (CI: checks completeness, not speed).
 //! `--sizes WxH,…` and `--frames N` override the GPU frame sizes and the timed frames (a software
 //! adapter such as lavapipe cannot run the heavy methods at 1920×1080 in reasonable time).
+//! `--luminaires a.ldt,b.ies` keeps only those files (names as in tests/data or ../shared/photometry)
+//! for the per-luminaire cases and the sweeps (the rooms always use their own files).
 use crate::bench::run::{Options, run as run_bench};
 use std::path::PathBuf;
 
-const USAGE: &str = "usage: polylight bench [--quick] [--out DIR] [--sizes WxH,WxH...] [--frames N]";
+const USAGE: &str = "usage: polylight bench [--quick] [--out DIR] [--sizes WxH,WxH...] [--frames N] [--luminaires FILE,FILE...]";
 pub const DEFAULT_OUT: &str = "bench/results";
 
 pub fn run(args: &[String]) -> u8 {
@@ -16,6 +18,7 @@ pub fn run(args: &[String]) -> u8 {
     let mut out: Option<PathBuf> = None;
     let mut sizes: Option<Vec<(u32, u32)>> = None;
     let mut frames: Option<u32> = None;
+    let mut luminaires: Option<Vec<String>> = None;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -57,6 +60,15 @@ pub fn run(args: &[String]) -> u8 {
                 }
                 i += 1;
             }
+            "--luminaires" => {
+                let v: Vec<String> = args.get(i + 1).map(|v| v.split(',').map(|s| s.trim().to_string()).collect()).unwrap_or_default();
+                if v.is_empty() || v.iter().any(|s| s.is_empty()) {
+                    eprintln!("polylight bench: --luminaires needs FILE[,FILE...]\n{USAGE}");
+                    return 2;
+                }
+                luminaires = Some(v);
+                i += 1;
+            }
             "-h" | "--help" => {
                 println!("{USAGE}");
                 return 0;
@@ -68,11 +80,11 @@ pub fn run(args: &[String]) -> u8 {
         }
         i += 1;
     }
-    let write_docs = !quick && out.is_none();
+    let write_docs = !quick && out.is_none() && luminaires.is_none();
     let root = crate::bench::run::repo_root();
     let out = out.unwrap_or_else(|| root.join(DEFAULT_OUT));
     let command = std::iter::once("polylight bench".to_string()).chain(args.iter().cloned()).collect::<Vec<_>>().join(" ");
-    let o = Options { quick, out, write_docs, command, sizes, frames };
+    let o = Options { quick, out, write_docs, command, sizes, frames, luminaires };
     match run_bench(&o, &mut |s: &str| eprintln!("{s}")) {
         Ok(rows) => {
             println!("{} rows written to {}", rows.len(), o.out.display());
