@@ -83,7 +83,7 @@ fn quick_bench_outputs_are_complete_and_finite() {
     }
     let md = std::fs::read_to_string(out.join("benchmarks.md")).unwrap();
     assert!(md.contains("polylight bench --quick") && md.contains("llvmpipe") || md.contains("GPU adapter: **"), "report without provenance");
-    assert!(md.contains("Time ratio `cubature+ltc` / `point`") && md.contains("× in office-glossy at 64×36"), "report without the glossy time ratio");
+    assert!(md.contains("Time ratio `cubature+ltc` / `point`") && md.contains("× in office-glossy at 64×36 (× cubature: "), "report without the glossy time ratio");
     let sw: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("sweeps.json")).unwrap()).unwrap();
     for c in sw["distance"].as_array().unwrap().iter().chain(sw["angle"].as_array().unwrap()) {
         assert!(c["rel"].as_array().unwrap().iter().all(|v| v.as_f64().is_some_and(|x| x.is_finite())), "{c}");

@@ -165,6 +165,8 @@ struct GlossyCheck {
     /// reference's noise estimate.
     spec_err: Errors,
     spec_noise: Errors,
+    /// Each of [`GLOSSY_GPU_METHODS`] on the GPU at the sampled pixels against the CPU reference.
+    vs_cpu: Vec<Errors>,
     sampled: usize,
     cpu_strata: usize,
 }
@@ -550,6 +552,7 @@ fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRo
             ltc_vs_cpu: sets::errors(&pick(&lum_of[ltc_i]), &cpu_ltc),
             spec_err,
             spec_noise,
+            vs_cpu: lum_of.iter().map(|v| sets::errors(&pick(v), &cpu_ref)).collect(),
             sampled: pts.len(),
             cpu_strata: strata,
         };
@@ -561,6 +564,12 @@ fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRo
             check.ltc_vs_cpu.nrmse,
             t1.elapsed().as_secs_f64()
         ));
+        if check.ref_vs_cpu.nrmse > (3.0 * check.noise.nrmse).max(0.1) {
+            cx.notes.push(format!(
+                "{}: the GPU specular-reference disagrees with the CPU one at {} sampled pixels (NRMSE {:.3}, far above its own noise estimate {:.3}): its rows' errors are not trustworthy; see the columns against the CPU reference",
+                room.name, check.sampled, check.ref_vs_cpu.nrmse, check.noise.nrmse
+            ));
+        }
         cx.glossy_gpu.push(check);
 
         for (si, &(w, h)) in sizes.iter().enumerate() {
@@ -827,7 +836,7 @@ fn glossy_report(cx: &Ctx) -> String {
     if rooms.is_empty() {
         s += "No glossy GPU rows (see the notes).\n\n";
     } else {
-        s += "GPU time per frame of the shading pass and the error of the luminance towards the camera over the lit pixels (same adapter, same frames):\n\n| room | size | method | ms | × point | NRMSE | mean rel | max rel |\n|---|---|---|---|---|---|---|---|\n";
+        s += "GPU time per frame of the shading pass and the error of the luminance towards the camera over the lit pixels against the GPU `specular-reference` (same adapter, same frames); the last two columns: the same GPU values at the sampled pixels against the CPU `specular-reference` there:\n\n| room | size | method | ms | × point | NRMSE | mean rel | max rel | NRMSE vs CPU ref | max rel vs CPU ref |\n|---|---|---|---|---|---|---|---|---|---|\n";
         let mut ratios = Vec::new();
         for room in &rooms {
             let mut sizes: Vec<(u32, u32)> = rows.iter().filter(|r| r.case == *room).map(|r| (r.width, r.height)).collect();
@@ -838,11 +847,15 @@ fn glossy_report(cx: &Ctx) -> String {
                 for m in ["point", "cubature", "cubature+ltc", "specular-reference"] {
                     if let Some(r) = f(m) {
                         let note = if m == "specular-reference" { " (its noise)" } else { "" };
-                        s += &format!("| {room} | {w}×{h} | `{m}` | {:.2} | {:.2} | {:.4}{note} | {:.4} | {:.3} |\n", r.ms, r.ms / p.ms, r.nrmse, r.mean_rel, r.max_rel);
+                        let chk = cx.glossy_gpu.iter().find(|c| c.room == *room);
+                        let vc = chk.and_then(|c| if m == "specular-reference" { Some(c.ref_vs_cpu) } else { GLOSSY_GPU_METHODS.iter().position(|x| x.label() == m).and_then(|i| c.vs_cpu.get(i).copied()) });
+                        let (a, b) = vc.map(|e| (format!("{:.4}", e.nrmse), format!("{:.3}", e.max_rel))).unwrap_or(("–".into(), "–".into()));
+                        s += &format!("| {room} | {w}×{h} | `{m}` | {:.2} | {:.2} | {:.4}{note} | {:.4} | {:.3} | {a} | {b} |\n", r.ms, r.ms / p.ms, r.nrmse, r.mean_rel, r.max_rel);
                     }
                 }
                 if let Some(c) = f("cubature+ltc") {
-                    ratios.push(format!("{:.2}× in {room} at {w}×{h}", c.ms / p.ms));
+                    let vs_cub = f("cubature").map(|q| format!(" (× cubature: {:.2})", c.ms / q.ms)).unwrap_or_default();
+                    ratios.push(format!("{:.2}× in {room} at {w}×{h}{vs_cub}", c.ms / p.ms));
                 }
             }
         }
@@ -852,7 +865,8 @@ fn glossy_report(cx: &Ctx) -> String {
             .filter_map(|c| rows.iter().find(|p| p.case == c.case && p.method == "point" && (p.width, p.height) == (c.width, c.height)).map(|p| c.ms / p.ms))
             .fold(0.0, f64::max);
         s += &format!(
-            "\nTime ratio `cubature+ltc` / `point` (goal ≤ 6× on the same adapter): {} — {}.\n\n",
+            "\nTime ratio `cubature+ltc` / `point` on {} (goal ≤ 6× on the same adapter): {} — {}.\n\n",
+            cx.adapter,
             ratios.join(", "),
             if worst <= 6.0 { "within the goal everywhere" } else { "**over the goal** where above 6×" }
         );
