@@ -564,9 +564,9 @@ fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRo
             check.ltc_vs_cpu.nrmse,
             t1.elapsed().as_secs_f64()
         ));
-        if check.ref_vs_cpu.nrmse > (3.0 * check.noise.nrmse).max(0.1) {
+        if check.ref_vs_cpu.nrmse > 0.1 {
             cx.notes.push(format!(
-                "{}: the GPU specular-reference disagrees with the CPU one at {} sampled pixels (NRMSE {:.3}, far above its own noise estimate {:.3}): its rows' errors are not trustworthy; see the columns against the CPU reference",
+                "{}: the GPU specular-reference disagrees with the CPU one at {} sampled pixels by NRMSE {:.3} (> 0.1; its own noise estimate: {:.3}): the errors against it are not trustworthy; see the columns against the CPU reference",
                 room.name, check.sampled, check.ref_vs_cpu.nrmse, check.noise.nrmse
             ));
         }
@@ -596,7 +596,7 @@ fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRo
 }
 
 /// Near-field points of the glossy set per luminaire (`--quick`, full).
-pub const GLOSSY_POINTS: (usize, usize) = (4, 24);
+pub const GLOSSY_POINTS: (usize, usize) = (4, 12);
 
 /// The CPU glossy cases of one luminaire ([`glossy`]): rows `near-field-glossy` (`cubature+ltc`,
 /// `cubature` ρE/π, `specular-reference`) and `near-field-specular` (the specular term alone:
@@ -788,12 +788,12 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
     let gl_cpu: Vec<(usize, f64, f64)> = cx
         .rows
         .iter()
-        .filter(|r| r.device == "cpu" && r.method != "specular-reference" && is_glossy_case(&r.case))
-        .map(|r| (if r.case == "near-field-specular" { 2 } else if r.method == "cubature+ltc" { 0 } else { 1 }, 1e6 / r.evals_per_s, r.nrmse))
+        .filter(|r| r.device == "cpu" && r.method != "specular-reference" && r.case == "near-field-glossy")
+        .map(|r| (if r.method == "cubature+ltc" { 0 } else { 1 }, 1e6 / r.evals_per_s, r.nrmse))
         .collect();
-    let gl_cpu_labels: Vec<String> = ["cubature+ltc", "cubature (diffuse only)", "cubature+ltc, specular term alone"].iter().map(|s| s.to_string()).collect();
+    let gl_cpu_labels: Vec<String> = ["cubature+ltc", "cubature (rhoE/pi)"].iter().map(|s| s.to_string()).collect();
     write_png(
-        charts::error_vs_time("GLOSSY LUMINANCE: ERROR VS TIME, CPU (NEAR-FIELD-GLOSSY, NEAR-FIELD-SPECULAR)", "MICROSECONDS PER LUMINANCE EVALUATION (ONE LUMINAIRE)", "NRMSE VS SPECULAR-REFERENCE", &gl_cpu_labels, &gl_cpu),
+        charts::error_vs_time("GLOSSY LUMINANCE, CPU, NEAR-FIELD-GLOSSY", "MICROSECONDS PER LUMINANCE EVALUATION (ONE LUMINAIRE)", "NRMSE VS SPECULAR-REFERENCE", &gl_cpu_labels, &gl_cpu),
         &o.out.join("error_vs_time_glossy_cpu.png"),
     )?;
     let gl_labels: Vec<String> = GLOSSY_GPU_METHODS.iter().map(|m| m.label()).collect();
@@ -805,7 +805,7 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
         .collect();
     let gl_names: Vec<String> = glossy_rooms.iter().map(|r| r.name.to_uppercase()).collect();
     write_png(
-        charts::error_vs_time(&format!("GLOSSY LUMINANCE: ERROR VS TIME, GPU {}X{} ({})", big.0, big.1, gl_names.join(", ")), "MS PER FRAME (SHADING PASS)", "NRMSE VS SPECULAR-REFERENCE", &gl_labels, &gl_gpu),
+        charts::error_vs_time(&format!("GLOSSY LUMINANCE, GPU {}X{} ({})", big.0, big.1, gl_names.join(", ")), "MS PER FRAME (SHADING PASS)", "NRMSE VS SPECULAR-REFERENCE", &gl_labels, &gl_gpu),
         &o.out.join("error_vs_time_glossy_gpu.png"),
     )?;
 
