@@ -143,9 +143,12 @@ pub fn evaluate(lum: &Luminaire, items: &[Item], strata: usize, min_s: f64) -> O
     Out { ref_total: refs.iter().map(|r| r.0).collect(), ref_spec: refs.iter().map(|r| r.1).collect(), ltc_total, ltc_spec, cub_total, t_ref, t_ltc, t_ltc_spec, t_cub }
 }
 
-/// The errors of one luminaire's set split by roughness and view: (roughness index, view index,
-/// `cubature+ltc` specular term, `cubature+ltc` L, `cubature` ρE/π), each against the reference's.
-pub fn breakdown(items: &[Item], o: &Out) -> Vec<(usize, usize, Errors, Errors, Errors)> {
+/// The errors of one roughness and view: (roughness index, view index, `cubature+ltc` specular term,
+/// `cubature+ltc` L, `cubature` ρE/π), each against the reference's.
+pub type Split = (usize, usize, Errors, Errors, Errors);
+
+/// The errors of one luminaire's set split by roughness and view ([`Split`]).
+pub fn breakdown(items: &[Item], o: &Out) -> Vec<Split> {
     let mut out = Vec::new();
     for ri in 0..ROUGHNESS.len() {
         for vi in 0..VIEW_NAMES.len() {

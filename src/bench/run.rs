@@ -146,7 +146,7 @@ struct Ctx {
     rows: Vec<Row>,
     notes: Vec<String>,
     /// The near-field glossy errors by roughness and view, per luminaire ([`glossy::breakdown`]).
-    glossy_nf: Vec<(String, Vec<(usize, usize, Errors, Errors, Errors)>)>,
+    glossy_nf: Vec<(String, Vec<glossy::Split>)>,
     /// The glossy rooms' reference and twin checks.
     glossy_gpu: Vec<GlossyCheck>,
 }
@@ -405,7 +405,7 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: 
                 if heavy && (si > 0 || room.name != "office") {
                     continue;
                 }
-                let frames = if heavy { 1 } else if quick { 1 } else { frames_opt.unwrap_or(if has_ts { 10 } else { 30 }) };
+                let frames = if heavy || quick { 1 } else { frames_opt.unwrap_or(if has_ts { 10 } else { 30 }) };
                 let warm = if quick || heavy { 0 } else { 1 };
                 let (ms, timer) = gpu_time(&mut r, *m, qs.as_ref(), warm, frames)?;
                 log(&format!("{} {w}x{h} {:20} {ms:9.2} ms ({timer})", room.name, m.label()));
@@ -900,7 +900,7 @@ fn glossy_report(cx: &Ctx) -> String {
         s += "\nBy roughness and view (NRMSE, mean over luminaires; the errors over each subset's own lit points):\n\n| roughness | view | `cubature+ltc` specular term | `cubature+ltc` L | `cubature` ρE/π |\n|---|---|---|---|---|\n";
         for ri in 0..glossy::ROUGHNESS.len() {
             for vi in 0..glossy::VIEW_NAMES.len() {
-                let sel: Vec<&(usize, usize, Errors, Errors, Errors)> = cx.glossy_nf.iter().flat_map(|(_, b)| b.iter()).filter(|b| b.0 == ri && b.1 == vi).collect();
+                let sel: Vec<&glossy::Split> = cx.glossy_nf.iter().flat_map(|(_, b)| b.iter()).filter(|b| b.0 == ri && b.1 == vi).collect();
                 if sel.is_empty() {
                     continue;
                 }
