@@ -4,7 +4,10 @@
 //! a pixel misses most of the second one, and the result depends on their order.
 //! `cargo run --release --example gpu_reference_order` prints, per luminaire list, the GPU and CPU sums
 //! over every 7th pixel and the worst pixel (lavapipe 22.3.6: [4,5] px 0 GPU 2.83, CPU 12.03;
-//! [5,4] GPU 10.53; [5] 8.91; [4] 2.83).
+//! [5,4] GPU 10.53; [5] 8.91; [4] 2.83). With `DIM0=1` the first luminaire of each pair is dimmed to 0
+//! (computed, not counted): [4(dim 0),5] px 0 GPU 0.00, CPU 8.91 — computing luminaire 4 first wipes
+//! luminaire 5's contribution there, so per-invocation state leaks between luminaires (or the driver
+//! miscompiles the loop); the CPU `cubature+ltc` twin agrees with the GPU to 2e-5 in the same room.
 use polylight::gpu::native::headless_renderer;
 use polylight::scene::Scene;
 use polylight::shading::{self, Method};
@@ -17,6 +20,9 @@ fn main() {
     for list in [vec![4usize], vec![5], vec![4, 5], vec![5, 4], vec![0, 5], (0..24).collect()] {
         let mut scene = base.clone();
         scene.luminaires = list.iter().map(|&i| all[i].clone()).collect();
+        if std::env::var("DIM0").is_ok() && scene.luminaires.len() == 2 {
+            scene.luminaires[0].dimming = 0.0;
+        }
         r.resize(32, 18).unwrap();
         r.set_scene(&scene).unwrap();
         r.set_method(Method::Reference);
