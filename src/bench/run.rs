@@ -523,6 +523,7 @@ fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRo
         let evals = (pts.len() * lums.len()) as f64;
         let mut eps = Vec::new();
         let mut cpu_ltc = Vec::new();
+        let _ = crate::shading::ltc::LtcTable::builtin(); // loaded once, before the timing
         for m in GLOSSY_GPU_METHODS {
             let t1 = Instant::now();
             let mut reps = 0;
