@@ -1,5 +1,10 @@
-//! Repro (found by the bench's glossy rooms, issue 7 item 7): the GPU `reference` is not additive
-//! over luminaires. In the 24-luminaire office (`bench::run::office24` of office_glossy.json, 32×18
+//! Repro (found by the bench's glossy rooms, issue 7 item 7) of what was a lavapipe artefact: the GPU
+//! `reference` was not additive over luminaires. Cause: gallivm (llvmpipe) caps every loop at 65535
+//! iterations per shader invocation; the 4 × 4 Gauss loops and the axis search, summed over panels,
+//! triangles and luminaires, passed it, and later luminaires read 0. Fixed by unrolling those loops
+//! (shaders/reference.wgsl, shaders/common.wgsl); this now prints GPU/CPU ≈ 1 for every list.
+//! Env: FRAMES=N, EACH=1 (each luminaire alone), LISTS="4,5;0,1,2", BAND=pixels per dispatch.
+//! Before the fix: In the 24-luminaire office (`bench::run::office24` of office_glossy.json, 32×18
 //! pixels, one frame) luminaires 4 and 5 each match the CPU reference alone, but together the sum at
 //! a pixel misses most of the second one, and the result depends on their order.
 //! `cargo run --release --example gpu_reference_order` prints, per luminaire list, the GPU and CPU sums
