@@ -13,11 +13,12 @@
 // point_illuminance / adaptive_illuminance, METHOD_VARIANT = 1 (one level).
 const AUTO_CULL: f32 = 2e-4;
 const AUTO_TOL: f32 = 0.01;
-const AUTO_MAX: u32 = 64u;
 
-// Pre-pass results of this pixel: e_i (dimming included; −1 culled), E and the allowance.
-var<private> auto_e: array<f32, 64>;
+// Pre-pass results of this pixel: the allowance tol·E/√n, and the running sum of the second pass
+// (which recomputes each e_i, with the same culling decisions, rather than keeping them: lavapipe
+// lowers a dynamically indexed private array to if-ladders, which cost more than the lookup).
 var<private> auto_allow: f32;
+var<private> auto_run: f32;
 
 // The bound dimming·I_max/(|p − c| − s)² with I_max towards p's side of the light plane
 // (shading::auto::bound); 3e38 closer than the diameter.
@@ -59,16 +60,15 @@ fn auto_point(li: u32, p: vec3f, n: vec3f, sum: f32) -> f32 {
 fn auto_prepass(p: vec3f, n: vec3f) {
     var sum = 0.0;
     var lit = 0.0;
-    let count = min(frame.size.z, AUTO_MAX);
-    for (var i = 0u; i < count; i = i + 1u) {
+    for (var i = 0u; i < frame.size.z; i = i + 1u) {
         let e = auto_point(i, p, n, sum);
-        auto_e[i] = e;
         if (e > 0.0) {
             sum = sum + e;
             lit = lit + 1.0;
         }
     }
     auto_allow = AUTO_TOL * sum / sqrt(max(lit, 1.0));
+    auto_run = 0.0;
 }
 
 // gauss4 (shading::auto::gauss4).
@@ -132,19 +132,12 @@ fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f
     if (!(dim > 0.0)) {
         return 0.0;
     }
-    var ei = 0.0;
-    if (li < AUTO_MAX) {
-        ei = auto_e[li];
-        if (ei < 0.0) {
-            return 0.0;
-        }
-    } else {
-        // beyond the pre-pass's array: no culling, the point estimate again
-        ei = dim * point_illuminance(li, p, n, rng);
-        if (!(ei > 0.0 && ei < 3.0e38)) {
-            ei = 0.0;
-        }
+    // e_i again, culled exactly as in the pre-pass (same running sum)
+    let ei = auto_point(li, p, n, auto_run);
+    if (ei < 0.0) {
+        return 0.0;
     }
+    auto_run = auto_run + ei;
     var tier = 0u;
     if (ei > 0.0) {
         tier = auto_tier(li, p, auto_allow / ei);

@@ -62,8 +62,10 @@ fn auto_stays_within_its_budget_on_the_work_surfaces() {
                     // own error as a margin)
                     worst = worst.max((e - r).abs() / r);
                 } else if r > 1.0 {
-                    // the ceiling just above suspended luminaires: the near-field tier's accuracy
-                    assert!((e - r).abs() / r < 0.15, "ceiling {p}: {e} vs {r}");
+                    // the ceiling just above suspended luminaires: the near-field tier's own accuracy
+                    // is the limit there, so auto must agree with that tier everywhere within 2 %
+                    let near: f64 = lums.iter().map(|(l, d)| d * shading::illuminance(Method::CubatureAdaptive { levels: auto::NEAR_LEVELS }, l, p, n)).sum();
+                    assert!((e - near).abs() / near < 0.02, "ceiling {p}: {e} vs near tier {near} (reference {r})");
                 }
             }
         }
