@@ -336,8 +336,70 @@ impl App {
     #[wasm_bindgen(js_name = setRoom)]
     pub fn set_room(&mut self, sx: f64, sy: f64, sz: f64, floor: f64, walls: f64, ceiling: f64) -> Result<(), JsError> {
         let mut v = self.scene.to_json();
-        v["room"] = json!({ "size": [sx, sy, sz], "reflectance": { "floor": floor, "walls": walls, "ceiling": ceiling } });
+        // size and reflectances only: the room's materials (roughness, specular) stay
+        v["room"]["size"] = json!([sx, sy, sz]);
+        v["room"]["reflectance"] = json!({ "floor": floor, "walls": walls, "ceiling": ceiling });
         self.replace_scene(v).map_err(js_err)
+    }
+
+    /// The gloss of a surface (issue 7): `surface` is "floor", "walls", "ceiling" or "desk" (every
+    /// desk of the scene, `cli::grid::desk_boxes`); `roughness` is perceptual (GGX α = roughness²),
+    /// `specular` Schlick's F₀, both in [0, 1] (validated by the scene, errors name the field). The
+    /// albedo stays the surface's reflectance.
+    #[wasm_bindgen(js_name = setMaterial)]
+    pub fn set_material(&mut self, surface: &str, roughness: f64, specular: f64) -> Result<(), JsError> {
+        let mut v = self.scene.to_json();
+        let gloss = json!({ "roughness": roughness, "specular": specular });
+        match surface {
+            "floor" | "walls" | "ceiling" => {
+                if !v["room"]["materials"].is_object() {
+                    v["room"]["materials"] = json!({});
+                }
+                v["room"]["materials"][surface] = gloss;
+            }
+            "desk" => {
+                let desks = crate::cli::grid::desk_boxes(&self.scene);
+                if desks.is_empty() {
+                    return Err(js_err("desk: the scene has no desk (a box on the floor with its top 0.5–1.0 m high)"));
+                }
+                for b in v["boxes"].as_array_mut().into_iter().flatten() {
+                    let (Some(min), Some(max)) = (vec3(&b["min"]), vec3(&b["max"])) else { continue };
+                    if desks.iter().any(|d| d.min == min && d.max == max) {
+                        b["roughness"] = json!(roughness);
+                        b["specular"] = json!(specular);
+                    }
+                }
+            }
+            _ => return Err(js_err(format!("material: unknown surface '{surface}' (expected floor, walls, ceiling or desk)"))),
+        }
+        self.replace_scene(v).map_err(js_err)
+    }
+
+    /// The number of desks in the scene (`cli::grid::desk_boxes`).
+    #[wasm_bindgen(js_name = deskCount)]
+    pub fn desk_count(&self) -> usize {
+        crate::cli::grid::desk_boxes(&self.scene).len()
+    }
+
+    /// Hands over the LTC table of the glossy methods (the bytes of `public/ltc/ggx.bin`, fetched by
+    /// the page when a glossy method is first chosen, so that the first frame does not wait for it).
+    #[wasm_bindgen(js_name = setLtcTable)]
+    pub fn set_ltc_table(&mut self, bytes: &[u8]) -> Result<(), JsError> {
+        let t = crate::shading::ltc::LtcTable::from_bytes(bytes).map_err(|e| js_err(format!("ltc/ggx.bin: {e}")))?;
+        self.renderer.set_ltc_table(&t);
+        Ok(())
+    }
+
+    /// True once the glossy methods have their LTC table ([`App::set_ltc_table`]).
+    #[wasm_bindgen(js_name = hasLtcTable)]
+    pub fn has_ltc_table(&self) -> bool {
+        self.renderer.has_ltc_table()
+    }
+
+    /// Compiles the current method's pipeline now (the page calls it right after creating the app,
+    /// so that the GPU compiles while the page fetches the luminaires and the scene).
+    pub fn prepare(&mut self) -> Result<(), JsError> {
+        self.renderer.prepare(self.scene.method).map_err(js_err)
     }
 
     /// The camera as the scene JSON's `camera` object.
@@ -353,6 +415,9 @@ impl App {
     #[wasm_bindgen(js_name = setMethod)]
     pub fn set_method(&mut self, name: &str) -> Result<(), JsError> {
         let m = Method::parse(name).map_err(|e| js_err(format!("method: {e}")))?;
+        if m.is_specular() && !self.renderer.has_ltc_table() {
+            return Err(js_err(format!("method {}: load the LTC table first (setLtcTable with ltc/ggx.bin)", m.label())));
+        }
         self.scene.method = m;
         self.renderer.set_method(m);
         Ok(())
@@ -623,6 +688,36 @@ impl App {
     pub fn workplane_csv(&self, height: f64, spacing: f64) -> Result<String, JsError> {
         Ok(crate::cli::grid::compute(&self.scene, self.scene.method, height, spacing).map_err(js_err)?.csv())
     }
+
+    /// The work plane over the desk tops (`cli::grid::compute_desk`, at each desk's height), as
+    /// [`App::workplane`] answers it plus `"z"` (each point's height); isolux lines per desk.
+    #[wasm_bindgen(js_name = deskWorkplane)]
+    pub fn desk_workplane(&self, spacing: f64) -> Result<String, JsError> {
+        let wp = crate::cli::grid::compute_desk(&self.scene, self.scene.method, spacing).map_err(js_err)?;
+        let mut v = wp.summary_json();
+        v["nx"] = json!(wp.nx);
+        v["ny"] = json!(wp.ny);
+        v["values"] = json!(wp.points.iter().map(|(_, e)| *e).collect::<Vec<_>>());
+        v["xy"] = json!(wp.points.iter().map(|(p, _)| [p.x, p.y]).collect::<Vec<_>>());
+        v["z"] = json!(wp.points.iter().map(|(p, _)| p.z).collect::<Vec<_>>());
+        let levels = crate::cli::grid::isolux_levels(wp.e_min_lx, wp.e_max_lx, 6);
+        let mut lines: Vec<(f64, Vec<[f64; 4]>)> = levels.iter().map(|l| (*l, Vec::new())).collect();
+        for d in crate::cli::grid::desk_boxes(&self.scene) {
+            let inside = |p: &DVec3| p.x >= d.min.x && p.x <= d.max.x && p.y >= d.min.y && p.y <= d.max.y && p.z == d.max.z;
+            let samples: Vec<(f64, f64, f64)> = wp.points.iter().filter(|(p, _)| inside(p)).map(|(p, e)| (p.x, p.y, *e)).collect();
+            for (k, (_, segs)) in crate::cli::grid::isolux(&samples, &levels).into_iter().enumerate() {
+                lines[k].1.extend(segs);
+            }
+        }
+        v["isolux"] = json!(lines.into_iter().map(|(l, segs)| json!({ "lux": l, "segments": segs })).collect::<Vec<_>>());
+        Ok(v.to_string())
+    }
+
+    /// The desk work plane as CSV (`x_m,y_m,z_m,illuminance_lx`).
+    #[wasm_bindgen(js_name = deskWorkplaneCsv)]
+    pub fn desk_workplane_csv(&self, spacing: f64) -> Result<String, JsError> {
+        Ok(crate::cli::grid::compute_desk(&self.scene, self.scene.method, spacing).map_err(js_err)?.csv())
+    }
 }
 
 impl App {
@@ -650,7 +745,8 @@ impl App {
             color_space: wgpu::SurfaceColorSpace::Auto,
         };
         surface.configure(&gpu.device, &config);
-        let mut renderer = Renderer::new(gpu.device.clone(), gpu.queue.clone(), format);
+        // the LTC table comes later (App::set_ltc_table): the first frame does not wait for it
+        let mut renderer = Renderer::with_ltc(gpu.device.clone(), gpu.queue.clone(), format, None);
         renderer.resize(w, h).map_err(js_err)?;
         let scene = Scene::from_json(EMPTY_SCENE, &mut |p: &str| Err(format!("{p}: no such file")))
             .map_err(js_err)?;

@@ -141,20 +141,62 @@ pub fn compute(scene: &Scene, method: Method, height: f64, spacing: f64) -> Resu
     for &y in &ys {
         for &x in &xs {
             let p = DVec3::new(x, y, height);
-            let e: f64 = scene
-                .luminaires
-                .iter()
-                .map(|l| l.dimming * shading::illuminance(method, &l.luminaire, p, DVec3::Z))
-                .sum();
-            points.push((p, shading::sanitize(e)));
+            points.push((p, point_lux(scene, method, p)));
         }
     }
+    Ok(summarise(points, xs.len(), ys.len()))
+}
+
+/// Σ over the scene's luminaires of dimming × E(method, p, +Z) (direct light, module comment).
+fn point_lux(scene: &Scene, method: Method, p: DVec3) -> f64 {
+    let e: f64 = scene.luminaires.iter().map(|l| l.dimming * shading::illuminance(method, &l.luminaire, p, DVec3::Z)).sum();
+    shading::sanitize(e)
+}
+
+/// The desks of a scene (issue 5: the work plane "over the room or the desk"): its boxes that stand
+/// on the floor (bottom ≤ 1 cm) with a top 0.5–1.0 m high — desks and tables; taller boxes
+/// (cabinets, shelves) and boxes that do not touch the floor are not desks.
+pub fn desk_boxes(scene: &Scene) -> Vec<crate::scene::SceneBox> {
+    scene.boxes.iter().filter(|b| b.min.z <= 0.01 && (0.5..=1.0).contains(&b.max.z)).copied().collect()
+}
+
+/// The work plane over the desk tops ([`desk_boxes`]): on each desk a grid at its top height with
+/// `spacing` (the same rule as the room's, [`axis_points`], inset from the desk's edges), desk
+/// after desk; nx is the number of points, ny 1. An error when the scene has no desk.
+pub fn compute_desk(scene: &Scene, method: Method, spacing: f64) -> Result<WorkPlane, String> {
+    if !(spacing.is_finite() && spacing > 0.0) {
+        return Err(format!("--spacing: {spacing} m must be a number > 0"));
+    }
+    let desks = desk_boxes(scene);
+    if desks.is_empty() {
+        return Err("the scene has no desk (a box on the floor with its top 0.5–1.0 m high)".to_string());
+    }
+    let mut points = Vec::new();
+    for d in &desks {
+        let xs = axis_points(d.max.x - d.min.x, spacing);
+        let ys = axis_points(d.max.y - d.min.y, spacing);
+        if points.len() + xs.len().saturating_mul(ys.len()) > MAX_POINTS {
+            return Err(format!("--spacing: {spacing} m gives more than {MAX_POINTS} points"));
+        }
+        for &y in &ys {
+            for &x in &xs {
+                let p = DVec3::new(d.min.x + x, d.min.y + y, d.max.z);
+                points.push((p, point_lux(scene, method, p)));
+            }
+        }
+    }
+    let n = points.len();
+    Ok(summarise(points, n, 1))
+}
+
+/// Eavg, Emin, Emax and U0 of a set of points (at least one).
+fn summarise(points: Vec<(DVec3, f64)>, nx: usize, ny: usize) -> WorkPlane {
     let n = points.len() as f64;
     let e_avg = points.iter().map(|(_, e)| e).sum::<f64>() / n;
     let e_min = points.iter().map(|(_, e)| *e).fold(f64::INFINITY, f64::min);
     let e_max = points.iter().map(|(_, e)| *e).fold(0.0, f64::max);
     let u0 = if e_avg > 0.0 { e_min / e_avg } else { 0.0 };
-    Ok(WorkPlane { points, e_avg_lx: e_avg, e_min_lx: e_min, e_max_lx: e_max, u0, nx: xs.len(), ny: ys.len() })
+    WorkPlane { points, e_avg_lx: e_avg, e_min_lx: e_min, e_max_lx: e_max, u0, nx, ny }
 }
 
 #[cfg(not(target_arch = "wasm32"))]
@@ -239,6 +281,32 @@ mod tests {
         assert!(lines[1].1.is_empty());
         assert_eq!(isolux_levels(0.0, 500.0, 5), vec![100.0, 200.0, 300.0, 400.0]);
         assert!(isolux_levels(5.0, 5.0, 5).is_empty());
+    }
+
+    #[test]
+    fn desk_grid_covers_only_desk_tops_at_their_height() {
+        let s = Scene::from_json(
+            r#"{"room": {"size": [6, 4, 2.8]}, "boxes": [
+                {"min": [2, 1, 0], "max": [3, 1.5, 0.75], "reflectance": 0.4},
+                {"min": [0, 3, 0], "max": [1, 4, 1.8], "reflectance": 0.4},
+                {"min": [4, 1, 0], "max": [5, 2, 0.72], "reflectance": 0.4}]}"#,
+            &mut |p: &str| Err(format!("{p}: no file")),
+        )
+        .unwrap();
+        assert_eq!(desk_boxes(&s).len(), 2, "the 1.8 m cabinet is not a desk");
+        let wp = compute_desk(&s, Method::Cubature, 0.25).unwrap();
+        // 4 × 2 points on the first desk, 4 × 4 on the second
+        assert_eq!(wp.points.len(), 8 + 16);
+        for (p, e) in &wp.points {
+            let on_first = (2.0..=3.0).contains(&p.x) && (1.0..=1.5).contains(&p.y) && p.z == 0.75;
+            let on_second = (4.0..=5.0).contains(&p.x) && (1.0..=2.0).contains(&p.y) && p.z == 0.72;
+            assert!(on_first ^ on_second, "{p:?}");
+            assert_eq!(*e, 0.0);
+        }
+        assert!((wp.points[0].0.x - 2.125).abs() < 1e-12 && (wp.points[0].0.y - 1.125).abs() < 1e-12);
+        let none = Scene::from_json(r#"{"room": {"size": [6, 4, 2.8]}}"#, &mut |p: &str| Err(format!("{p}: no file"))).unwrap();
+        assert!(compute_desk(&none, Method::Cubature, 0.25).unwrap_err().contains("no desk"));
+        assert!(compute_desk(&s, Method::Cubature, 0.0).is_err());
     }
 
     #[test]

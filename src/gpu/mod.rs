@@ -150,6 +150,8 @@ pub struct Renderer {
     spec_accum: wgpu::Buffer,
     /// The LTC table (`LtcTable::gpu_words`) and the `cubature+ltc` layout (illum's 0–6 + 7–9).
     ltc_buf: wgpu::Buffer,
+    /// False until an LTC table was given ([`Renderer::with_ltc`]).
+    ltc_loaded: bool,
     gloss_bgl: wgpu::BindGroupLayout,
     gloss_layout: wgpu::PipelineLayout,
     width: u32,
@@ -200,6 +202,13 @@ impl Renderer {
     /// Builds the fixed pipelines (G-buffer, display) for `target_format`; method pipelines are
     /// compiled on first use.
     pub fn new(device: wgpu::Device, queue: wgpu::Queue, target_format: wgpu::TextureFormat) -> Renderer {
+        Self::with_ltc(device, queue, target_format, Some(crate::shading::ltc::LtcTable::builtin()))
+    }
+
+    /// Like [`Renderer::new`], with the LTC table of `cubature+ltc` given (`None`: none yet — the
+    /// browser fetches `public/ltc/ggx.bin` when a glossy method is first chosen and hands it over with
+    /// [`Renderer::set_ltc_table`]; until then the glossy methods answer an error).
+    pub fn with_ltc(device: wgpu::Device, queue: wgpu::Queue, target_format: wgpu::TextureFormat, ltc: Option<&crate::shading::ltc::LtcTable>) -> Renderer {
         let cs = wgpu::ShaderStages::COMPUTE;
         // Bindings 0–6 are shared by every illuminance pipeline; the glossy ones (issue 7) add 7–9.
         let illum_entries = [
@@ -263,9 +272,10 @@ impl Renderer {
         let (_, profile_view, axes_view) = Self::make_profiles(&device, &queue, &[]);
         let (gpos, gnrm, accum, ref_accum) = Self::make_pixel_buffers(&device, 1, 1);
         let spec_accum = Self::make_spec_buffer(&device, 1, 1);
-        let ltc_words = crate::shading::ltc::LtcTable::builtin().gpu_words();
+        let ltc_words = ltc.map(|t| t.gpu_words()).unwrap_or_else(|| vec![0.0; 4]);
         let ltc_buf = mk("ltc table", (ltc_words.len() * 4) as u64, st);
         queue.write_buffer(&ltc_buf, 0, bytemuck::cast_slice(&ltc_words));
+        let ltc_loaded = ltc.is_some();
         Renderer {
             device,
             queue,
@@ -289,6 +299,7 @@ impl Renderer {
             ref_accum,
             spec_accum,
             ltc_buf,
+            ltc_loaded,
             gloss_bgl,
             gloss_layout,
             width: 1,
@@ -550,8 +561,31 @@ impl Renderer {
         self.ref_frames = 0;
     }
 
+    /// Replaces the LTC table of the glossy methods (see [`Renderer::with_ltc`]).
+    pub fn set_ltc_table(&mut self, t: &crate::shading::ltc::LtcTable) {
+        let w = t.gpu_words();
+        let st = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
+        self.ltc_buf = self.device.create_buffer(&wgpu::BufferDescriptor { label: Some("ltc table"), size: (w.len() * 4) as u64, usage: st, mapped_at_creation: false });
+        self.queue.write_buffer(&self.ltc_buf, 0, bytemuck::cast_slice(&w));
+        self.ltc_loaded = true;
+        self.frames = 0;
+    }
+
+    /// True when the glossy methods have their LTC table.
+    pub fn has_ltc_table(&self) -> bool {
+        self.ltc_loaded
+    }
+
+    /// Compiles the pipeline of method `m` now (it is otherwise compiled on its first frame).
+    pub fn prepare(&mut self, m: Method) -> Result<(), String> {
+        self.pipeline(m).map(|_| ())
+    }
+
     fn pipeline(&mut self, m: Method) -> Result<&wgpu::ComputePipeline, String> {
         let key = m.label();
+        if m.is_specular() && !self.ltc_loaded {
+            return Err(format!("{key}: the LTC table is not loaded (public/ltc/ggx.bin)"));
+        }
         if !self.pipelines.contains_key(&key) && m.is_specular() {
             let (src, entry) = if m == Method::CubatureLtc { (shaders::compose_gloss(), "gloss_main") } else { (shaders::compose_spec_reference(), "spec_ref_main") };
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });

@@ -13,9 +13,14 @@ interface Info {
 interface LibItem { name: string; bytes: Uint8Array; info: Info; builtin: boolean }
 interface Pick { point: [number, number, number]; normal: [number, number, number]; surface: string }
 interface FrameStats { gpu_ms: number | null; cpu_ms: number; frames: number; accumulating: boolean }
+interface Gloss { roughness?: number; specular?: number }
 interface SceneJson {
-  room: { size: [number, number, number]; reflectance: { floor: number; walls: number; ceiling: number } };
-  luminaires: { photometry: string; position: [number, number, number] }[];
+  room: {
+    size: [number, number, number]; reflectance: { floor: number; walls: number; ceiling: number };
+    materials?: { floor?: Gloss; walls?: Gloss; ceiling?: Gloss };
+  };
+  boxes?: ({ min: [number, number, number]; max: [number, number, number]; reflectance: number } & Gloss)[];
+  luminaires: { photometry: string; position: [number, number, number]; c0: [number, number, number] }[];
   camera: { position: [number, number, number]; target: [number, number, number]; up: [number, number, number]; fov_y_deg: number };
   method: string; exposure: number;
 }
@@ -37,15 +42,23 @@ let orbit: Orbit = { target: [3, 2, 1], yawDeg: 225, pitchDeg: 20, distance: 6 }
 let plan = false;
 let lastStats: FrameStats | null = null;
 const MOUNT_OFFSET = { recessed: 0.002, suspended: 0.5 } as const;
+/** The surfaces whose gloss the page edits (issue 7): `App.setMaterial` names. */
+const MATERIAL_SURFACES = ['floor', 'desk', 'walls'] as const;
 
 // Test and debugging hooks (read by web/test/browser); no behaviour depends on them.
 const hooks = {
   ready: false, firstLitFrameMs: -1, frames: 0,
+  /** Milliseconds after navigation start at which each start-up step ended (the first-frame budget). */
+  timings: {} as Record<string, number>,
   app: () => app, library: () => [...library.keys()], stats: () => lastStats,
   /** True while a change waits to be drawn or a progressive method refines the picture. */
-  busy: () => dirty || inFlight || recovering || (lastStats?.accumulating ?? false),
+  busy: () => dirty || restart || methodPending !== null || inFlight || recovering || (lastStats?.accumulating ?? false) || refineTarget() >= 0,
 };
 (window as unknown as { polylight: typeof hooks }).polylight = hooks;
+
+function mark(step: string): void {
+  hooks.timings[step] = Math.round(performance.now());
+}
 
 function showAlert(msg: string): void {
   alertBox.textContent = msg;
@@ -181,6 +194,18 @@ function pickAt(clientX: number, clientY: number): Pick | null {
   return s ? (JSON.parse(s) as Pick) : null;
 }
 
+/** Where the camera ray through the cursor crosses the plane z = `z` (x, y), or null. */
+function pointAtHeight(clientX: number, clientY: number, z: number): [number, number] | null {
+  const hit = pickAt(clientX, clientY);
+  if (!hit) return null;
+  const c = scene().camera.position;
+  const d = [hit.point[0] - c[0], hit.point[1] - c[1], hit.point[2] - c[2]] as const;
+  if (Math.abs(d[2]) < 1e-9) return [hit.point[0], hit.point[1]];
+  const t = (z - c[2]) / d[2];
+  if (!(t > 0)) return [hit.point[0], hit.point[1]];
+  return [c[0] + t * d[0], c[1] + t * d[1]];
+}
+
 let drag: { mode: 'rotate' | 'pan' | 'move' | 'split'; x: number; y: number; moved: boolean } | null = null;
 canvas.addEventListener('contextmenu', (e) => e.preventDefault());
 canvas.addEventListener('pointerdown', (e) => {
@@ -205,13 +230,17 @@ canvas.addEventListener('pointermove', (e) => {
   if (Math.abs(dx) + Math.abs(dy) > 2) drag.moved = true;
   if (!drag.moved) return;
   if (drag.mode === 'move') {
-    const hit = pickAt(e.clientX, e.clientY);
-    if (hit && selectedLum >= 0) {
-      const s = scene();
-      const l = s.luminaires[selectedLum];
-      if (l) {
-        app.moveLuminaire(selectedLum, clamp(hit.point[0], 0, s.room.size[0]), clamp(hit.point[1], 0, s.room.size[1]), l.position[2]);
+    const s = scene();
+    const l = selectedLum >= 0 ? s.luminaires[selectedLum] : undefined;
+    // the luminaire follows the cursor in its own horizontal plane (no parallax: the point under
+    // the cursor at the luminaire's height, on the camera ray through the picked surface point)
+    const q = l ? pointAtHeight(e.clientX, e.clientY, l.position[2]) : null;
+    if (l && q) {
+      try {
+        app.moveLuminaire(selectedLum, clamp(q[0], 0, s.room.size[0]), clamp(q[1], 0, s.room.size[1]), l.position[2]);
         changed();
+      } catch (err) {
+        showAlert(errText(err));
       }
     }
   } else if (!plan && drag.mode !== 'split') {
@@ -272,6 +301,7 @@ $<HTMLInputElement>('file-input').addEventListener('change', (e) => {
 // ---------- controls ----------
 function changed(): void {
   dirty = true;
+  restart = true;
   scheduleSave();
   if (wpResult) {
     // the work plane follows the scene (recomputed on idle, at most every 300 ms)
@@ -293,7 +323,9 @@ function scheduleSave(): void {
 
 function applyCamera(): void {
   const s = scene();
-  const cam = plan ? planCamera(s.room.size, canvas.width / canvas.height) : orbitCamera(orbit);
+  // the full-size aspect (the same at every level of the progressive resolution)
+  const [fw, fh] = fullSize();
+  const cam = plan ? planCamera(s.room.size, fw / fh) : orbitCamera(orbit);
   try {
     app!.setCamera(JSON.stringify(cam));
   } catch (e) {
@@ -306,7 +338,14 @@ function syncSelection(): void {
   const s = scene();
   const l = selectedLum >= 0 ? s.luminaires[selectedLum] : undefined;
   $('selected-name').textContent = l ? `selected: #${selectedLum} ${l.photometry}` : 'no luminaire selected';
-  if (l) $<HTMLInputElement>('height').value = l.position[2].toFixed(3);
+  if (l) {
+    $<HTMLInputElement>('height').value = l.position[2].toFixed(3);
+    // C0's angle from +X, counter-clockwise seen from above (docs/conventions.md)
+    const deg = (Math.atan2(l.c0[1], l.c0[0]) * 180) / Math.PI;
+    $<HTMLInputElement>('rotation').value = String(Math.round(deg * 1000) / 1000);
+    const below = scene().room.size[2] - l.position[2];
+    $<HTMLSelectElement>('mounting').value = Math.abs(below - MOUNT_OFFSET.suspended) < 1e-6 ? 'suspended' : 'recessed';
+  }
 }
 
 function syncRoomInputs(): void {
@@ -317,16 +356,32 @@ function syncRoomInputs(): void {
   $<HTMLInputElement>('refl-walls').value = String(s.room.reflectance.walls);
   $<HTMLInputElement>('refl-ceiling').value = String(s.room.reflectance.ceiling);
   $<HTMLSelectElement>('method').value = s.method;
+  // materials (issue 7): the room's surfaces, and the desks' (the first desk's values shown)
+  const desks = app!.deskCount();
+  const firstDesk = (s.boxes ?? []).find((b) => b.min[2] <= 0.01 && b.max[2] >= 0.5 && b.max[2] <= 1.0);
+  for (const surface of MATERIAL_SURFACES) {
+    const m = surface === 'desk' ? firstDesk : s.room.materials?.[surface];
+    const r = $<HTMLInputElement>(`rough-${surface}`);
+    const sp = $<HTMLInputElement>(`spec-${surface}`);
+    r.value = String(m?.roughness ?? 1);
+    sp.value = String(m?.specular ?? 0);
+    r.disabled = sp.disabled = surface === 'desk' && desks === 0;
+  }
+  const deskOpt = $<HTMLSelectElement>('wp-over').querySelector<HTMLOptionElement>('option[value=desk]');
+  if (deskOpt) deskOpt.disabled = desks === 0;
+  if (desks === 0) $<HTMLSelectElement>('wp-over').value = 'room';
 }
 
 function wireControls(): void {
   $<HTMLSelectElement>('method').addEventListener('change', (e) => {
-    try {
-      app!.setMethod((e.target as HTMLSelectElement).value);
+    const m = (e.target as HTMLSelectElement).value;
+    methodPending = ensureLtc(m).then(() => {
+      app!.setMethod(m);
       changed();
-    } catch (err) {
+    }).catch((err: unknown) => {
       showAlert(errText(err));
-    }
+      $<HTMLSelectElement>('method').value = scene().method;
+    }).finally(() => { methodPending = null; });
   });
   $<HTMLSelectElement>('view').addEventListener('change', (e) => {
     const v = (e.target as HTMLSelectElement).value;
@@ -339,6 +394,7 @@ function wireControls(): void {
     showLegend();
     if (v === 'split') $('split-divider').style.left = `${splitFraction * 100}%`;
     dirty = true;
+    restart = true;
   });
   $<HTMLInputElement>('plan').addEventListener('change', (e) => {
     plan = (e.target as HTMLInputElement).checked;
@@ -350,8 +406,12 @@ function wireControls(): void {
   });
   $<HTMLInputElement>('rotation').addEventListener('change', (e) => {
     if (selectedLum < 0) return;
-    app!.rotateLuminaire(selectedLum, Number((e.target as HTMLInputElement).value));
-    changed();
+    try {
+      app!.rotateLuminaire(selectedLum, Number((e.target as HTMLInputElement).value));
+      changed();
+    } catch (err) {
+      showAlert(errText(err));
+    }
   });
   $<HTMLInputElement>('height').addEventListener('change', (e) => {
     if (selectedLum < 0) return;
@@ -388,7 +448,15 @@ function wireControls(): void {
     if (!name) return;
     const s = scene();
     const pos = arrayPositions(s.room.size, Number($<HTMLInputElement>('rows').value), Number($<HTMLInputElement>('cols').value), mountZ());
-    for (const p of pos) app!.addLuminaire(name, p[0], p[1], p[2], 0);
+    // all or nothing: the scene as it was when one placement fails
+    const before = app!.sceneJson();
+    try {
+      for (const p of pos) app!.addLuminaire(name, p[0], p[1], p[2], 0);
+    } catch (e) {
+      app!.setScene(before);
+      showAlert(errText(e));
+      return;
+    }
     changed();
   });
   const roomInput = (): void => {
@@ -402,6 +470,21 @@ function wireControls(): void {
     }
   };
   for (const id of ['room-x', 'room-y', 'room-z', 'refl-floor', 'refl-walls', 'refl-ceiling']) $(id).addEventListener('change', roomInput);
+  for (const surface of MATERIAL_SURFACES) {
+    const input = (): void => {
+      try {
+        app!.setMaterial(surface, Number($<HTMLInputElement>(`rough-${surface}`).value), Number($<HTMLInputElement>(`spec-${surface}`).value));
+        clearAlert();
+        changed();
+      } catch (e) {
+        showAlert(errText(e));
+        syncRoomInputs();
+      }
+    };
+    $(`rough-${surface}`).addEventListener('change', input);
+    $(`spec-${surface}`).addEventListener('change', input);
+  }
+  $('wp-over').addEventListener('change', () => { if (wpResult || $<HTMLInputElement>('wp-show').checked) workplane(false); });
   $('wp-compute').addEventListener('click', () => workplane(false));
   $('wp-show').addEventListener('change', () => {
     if ($<HTMLInputElement>('wp-show').checked && !wpResult) workplane(false);
@@ -428,7 +511,7 @@ let splitFraction = 0.5;
 
 interface WorkPlaneResult {
   e_avg_lx: number; e_min_lx: number; e_max_lx: number; u0: number; points: number;
-  values: number[]; xy: [number, number][]; isolux: { lux: number; segments: [number, number, number, number][] }[];
+  values: number[]; xy: [number, number][]; z?: number[]; isolux: { lux: number; segments: [number, number, number, number][] }[];
 }
 let wpResult: { r: WorkPlaneResult; h: number } | null = null;
 
@@ -436,10 +519,11 @@ function workplane(csv: boolean): void {
   try {
     const h = Number($<HTMLInputElement>('wp-height').value);
     const sp = Number($<HTMLInputElement>('wp-spacing').value);
-    const r = JSON.parse(app!.workplane(h, sp)) as WorkPlaneResult;
+    const desk = $<HTMLSelectElement>('wp-over').value === 'desk';
+    const r = JSON.parse(desk ? app!.deskWorkplane(sp) : app!.workplane(h, sp)) as WorkPlaneResult;
     wpResult = { r, h };
-    $('wp-stats').textContent = `Eavg ${formatLux(r.e_avg_lx)} · Emin ${formatLux(r.e_min_lx)} · Emax ${formatLux(r.e_max_lx)} · U0 ${r.u0.toFixed(2)} · ${r.points} points`;
-    if (csv) download('workplane.csv', app!.workplaneCsv(h, sp), 'text/csv');
+    $('wp-stats').textContent = `${desk ? 'desks' : 'room'}: Eavg ${formatLux(r.e_avg_lx)} · Emin ${formatLux(r.e_min_lx)} · Emax ${formatLux(r.e_max_lx)} · U0 ${r.u0.toFixed(2)} · ${r.points} points`;
+    if (csv) download('workplane.csv', desk ? app!.deskWorkplaneCsv(sp) : app!.workplaneCsv(h, sp), 'text/csv');
     drawOverlay();
   } catch (e) {
     showAlert(errText(e));
@@ -459,8 +543,19 @@ function drawOverlay(): void {
   const { r, h } = wpResult;
   const sx = ov.width / canvas.width;
   const sy = ov.height / canvas.height;
-  const at = (x: number, y: number): [number, number] | null => {
-    const p = app!.project(x, y, h);
+  // the height of a point: the plane's, or on the desks the nearest grid point's desk top
+  const zAt = (x: number, y: number): number => {
+    if (!r.z) return h;
+    let best = 0;
+    let bd = Infinity;
+    r.xy.forEach(([px, py], i) => {
+      const d = (px - x) ** 2 + (py - y) ** 2;
+      if (d < bd) [bd, best] = [d, i];
+    });
+    return r.z[best] ?? h;
+  };
+  const at = (x: number, y: number, z?: number): [number, number] | null => {
+    const p = app!.project(x, y, z ?? zAt(x, y));
     return p && p.length === 2 ? [(p[0] ?? 0) * sx, (p[1] ?? 0) * sy] : null;
   };
   const st = colormapStops();
@@ -472,7 +567,7 @@ function drawOverlay(): void {
     return `rgb(${c.map((v) => Math.round(v * 255)).join(',')})`;
   };
   r.xy.forEach(([x, y], i) => {
-    const p = at(x, y);
+    const p = at(x, y, r.z?.[i] ?? h);
     if (!p) return;
     g.fillStyle = colour((r.values[i] ?? 0) / Math.max(r.e_max_lx, 1e-9));
     g.fillRect(p[0] - 2, p[1] - 2, 4, 4);
@@ -483,8 +578,9 @@ function drawOverlay(): void {
     g.strokeStyle = colour(line.lux / Math.max(r.e_max_lx, 1e-9));
     g.beginPath();
     for (const [x0, y0, x1, y1] of line.segments) {
-      const a = at(x0, y0);
-      const b = at(x1, y1);
+      const z = zAt(x0, y0);
+      const a = at(x0, y0, z);
+      const b = at(x1, y1, z);
       if (!a || !b) continue;
       g.moveTo(a[0], a[1]);
       g.lineTo(b[0], b[1]);
@@ -507,14 +603,76 @@ function download(name: string, text: string, type: string): void {
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
 }
 
-// ---------- size, loop, device loss ----------
-// The canvas renders at `renderScale` × its CSS size × devicePixelRatio; the scale adapts to the
-// GPU's frame time (software adapters start at half size), so that the page stays responsive.
-let renderScale = 1;
-function resize(): void {
+// ---------- size, progressive resolution, loop, device loss ----------
+// Progressive resolution (issue 5, item 4: the first lit frame fast, input responsive, on any adapter).
+// Level k renders the canvas at 2^(−k/2) × its CSS size × devicePixelRatio (level 0: full size, at
+// most 2048 px wide). The very first frame is drawn at the coarsest level with ≤ FIRST_FRAME_PIXELS;
+// after each change the frame goes at the finest level whose estimated GPU time is ≤ PREVIEW_MS; then,
+// while nothing changes, one level finer per frame up to full size — or, on a slow (software)
+// adapter, up to the finest level whose estimated time is ≤ REFINE_MS, so that a hover read-out or
+// the next change never waits behind more than about REFINE_MS of GPU work. Every frame is the
+// selected method's own shader at that size; the estimate is the measured GPU time per pixel of
+// the method (frames that compiled a pipeline are not counted).
+const FIRST_FRAME_PIXELS = 1500;
+const PREVIEW_MS = 60;
+const REFINE_MS = 1000;
+const MAX_WIDTH = 2048;
+let level = 0;
+/** A change to the scene, camera, method or size: the next frame restarts from a fast level. */
+let restart = true;
+const msPerPixel = new Map<string, number>();
+const compiled = new Set<string>();
+
+function fullSize(): [number, number] {
   const dpr = Math.min(window.devicePixelRatio || 1, 2);
-  const w = Math.max(1, Math.min(Math.round(canvas.clientWidth * dpr * renderScale), 2048));
-  const h = Math.max(1, Math.round((w * canvas.clientHeight) / Math.max(canvas.clientWidth, 1)));
+  const cw = Math.max(canvas.clientWidth, 1);
+  const w = Math.min(cw * dpr, MAX_WIDTH);
+  return [w, (w * Math.max(canvas.clientHeight, 1)) / cw];
+}
+function sizeAt(k: number): [number, number] {
+  const [w, h] = fullSize();
+  const s = 2 ** (-k / 2);
+  return [Math.max(1, Math.round(w * s)), Math.max(1, Math.round(h * s))];
+}
+function pixelsAt(k: number): number {
+  const [w, h] = sizeAt(k);
+  return w * h;
+}
+/** The coarsest level (smallest frame, at least 8 px wide). */
+function maxLevel(): number {
+  let k = 0;
+  while (sizeAt(k + 1)[0] >= 8) k++;
+  return k;
+}
+/** The key of what the next frame computes (its per-pixel cost and pipelines). */
+function costKey(): string {
+  const v = $<HTMLSelectElement>('view').value;
+  return `${$<HTMLSelectElement>('method').value}|${v === 'difference' || v === 'split'}`;
+}
+/** Estimated GPU time (ms) of a frame at level k, or null while unknown. */
+function estimateMs(k: number): number | null {
+  const m = msPerPixel.get(costKey());
+  return m === undefined ? null : m * pixelsAt(k);
+}
+/** The finest level whose estimated time is ≤ `ms` (the coarsest while unknown). */
+function levelWithin(ms: number): number {
+  const top = maxLevel();
+  for (let k = 0; k <= top; k++) {
+    const e = estimateMs(k);
+    if (e !== null && e <= ms) return k;
+  }
+  return top;
+}
+/** The level the refinement goes to next, or −1 when it is done. */
+function refineTarget(): number {
+  if (level <= 0) return -1;
+  const e = estimateMs(level - 1);
+  // unknown cost (the first frames compiled their pipelines): one step, and it is measured
+  return e === null || e <= REFINE_MS ? level - 1 : -1;
+}
+
+function resize(): void {
+  const [w, h] = sizeAt(level);
   if (canvas.width !== w || canvas.height !== h) {
     canvas.width = w;
     canvas.height = h;
@@ -523,11 +681,14 @@ function resize(): void {
     } catch (e) {
       showAlert(errText(e));
     }
-    if (app && plan) applyCamera();
     dirty = true;
   }
 }
-window.addEventListener('resize', resize);
+window.addEventListener('resize', () => {
+  if (app && plan) applyCamera();
+  restart = true;
+  dirty = true;
+});
 
 let inFlight = false;
 let gpuMs = 0;
@@ -539,9 +700,32 @@ function loop(): void {
     return;
   }
   if (inFlight) return;
-  if (!dirty && !(lastStats?.accumulating ?? false)) return;
+  const accumulating = lastStats?.accumulating ?? false;
+  // does this frame compute the illuminance anew at its size (its time is then per pixel)?
+  let fresh = accumulating;
+  if (restart) {
+    restart = false;
+    level = hooks.frames === 0 ? firstLevel() : levelWithin(PREVIEW_MS);
+    resize();
+    dirty = true;
+    fresh = true;
+  } else {
+    // one level finer (a progressive method then accumulates at the final level)
+    const k = refineTarget();
+    if (k >= 0) {
+      level = k;
+      resize();
+      dirty = true;
+      fresh = true;
+    }
+  }
+  if (!dirty && !accumulating) return;
   dirty = false;
   const a = app;
+  const key = costKey();
+  const compiles = !compiled.has(key);
+  compiled.add(key);
+  const px = canvas.width * canvas.height;
   const t = performance.now();
   try {
     lastStats = JSON.parse(a.render()) as FrameStats;
@@ -549,22 +733,31 @@ function loop(): void {
     showAlert(errText(e));
     return;
   }
+  if (hooks.frames === 0) mark('first-submit');
   inFlight = true;
   (a.gpuDone() as Promise<unknown>).then(() => {
     inFlight = false;
     gpuMs = performance.now() - t;
     hooks.frames++;
-    if (hooks.firstLitFrameMs < 0) hooks.firstLitFrameMs = performance.now();
-    adaptScale(gpuMs);
+    if (hooks.firstLitFrameMs < 0) {
+      hooks.firstLitFrameMs = performance.now();
+      mark('first-frame');
+    }
+    if (fresh && !compiles) {
+      const m = gpuMs / px;
+      const old = msPerPixel.get(key);
+      msPerPixel.set(key, old === undefined ? m : 0.5 * (old + m));
+    }
     if (app === a) showStats();
   }, () => { inFlight = false; });
 }
 
-function adaptScale(ms: number): void {
-  const old = renderScale;
-  if (ms > 250 && renderScale > 0.2) renderScale = Math.max(0.2, renderScale * 0.7);
-  else if (ms < 30 && renderScale < 1) renderScale = Math.min(1, renderScale / 0.8);
-  if (renderScale !== old) resize();
+/** The first frame's level: the coarsest with at most FIRST_FRAME_PIXELS pixels (≥ 8 px wide). */
+function firstLevel(): number {
+  const top = maxLevel();
+  let k = 0;
+  while (k < top && pixelsAt(k) > FIRST_FRAME_PIXELS) k++;
+  return k;
 }
 
 /** The colour scale of the illuminance and difference views (the renderer's own colour map). */
@@ -613,6 +806,7 @@ async function recover(): Promise<void> {
   try {
     const fresh = await App.create(canvas);
     for (const item of library.values()) fresh.loadPhotometry(item.name, item.bytes);
+    if (ltcBytes) fresh.setLtcTable(ltcBytes);
     fresh.setScene(json);
     fresh.setView(view);
     fresh.resize(canvas.width, canvas.height);
@@ -642,14 +836,27 @@ async function start(): Promise<void> {
     noWebGpu('This browser does not expose navigator.gpu.');
     return;
   }
+  // the network first: the built-in luminaires, the saved files and the office scene load while the
+  // adapter, the wasm module and the device come up (first-frame budget, issue 5 item 4)
+  const builtins = fetch('luminaires/index.json')
+    .then((r) => r.json() as Promise<string[]>)
+    .then((index) => Promise.all(index.map(async (n) => ({ n, b: await fetchBytes(`luminaires/${encodeURIComponent(n)}`) }))));
+  const saved = store.loadFiles().catch(() => [] as { name: string; bytes: Uint8Array }[]);
+  const savedScene = store.loadScene().catch(() => undefined);
+  const hashScene = sceneFromHash(location.hash) ?? undefined;
+  const office = hashScene ? null : fetchBytes('scenes/office.json').then((b) => new TextDecoder().decode(b));
+  builtins.catch(() => {});
+  office?.catch(() => {});
+  const wasm = init({ module_or_path: new URL('pkg/polylight_bg.wasm', location.href) });
   const adapter = await navigator.gpu.requestAdapter();
   if (!adapter) {
     noWebGpu('navigator.gpu.requestAdapter() returned no adapter (WebGPU is disabled or the GPU is blocked).');
     return;
   }
+  mark('adapter');
   adapterText = [adapter.info.vendor, adapter.info.architecture].filter(Boolean).join(' ') || 'WebGPU adapter';
-  if ((adapter.info as { isFallbackAdapter?: boolean }).isFallbackAdapter || adapter.info.architecture === 'swiftshader') renderScale = 0.5;
-  await init({ module_or_path: new URL('pkg/polylight_bg.wasm', location.href) });
+  await wasm;
+  mark('wasm');
   resize();
   try {
     app = await App.create(canvas);
@@ -658,28 +865,29 @@ async function start(): Promise<void> {
     return;
   }
   app.resize(canvas.width, canvas.height);
-  // built-in luminaires, then the user's saved files
-  const index = (await (await fetch('luminaires/index.json')).json()) as string[];
-  await Promise.all(index.map(async (n) => ({ n, b: await fetchBytes(`luminaires/${encodeURIComponent(n)}`) }))).then((all) => {
-    for (const { n, b } of all) addToLibrary(n, b, true);
-  });
+  // the default method's pipeline compiles on the GPU while the page loads the library
   try {
-    for (const f of await store.loadFiles()) addToLibrary(f.name, f.bytes, false);
+    app.prepare();
   } catch {
-    /* no IndexedDB: nothing saved */
+    /* compiled on the first frame instead */
   }
+  mark('device');
+  // built-in luminaires, then the user's saved files
+  for (const { n, b } of await builtins) addToLibrary(n, b, true);
+  for (const f of await saved) addToLibrary(f.name, f.bytes, false);
+  mark('library');
   clearAlert();
   // the scene: URL hash, else the saved one, else the office
   const candidates: (() => Promise<string | undefined>)[] = [
-    async () => sceneFromHash(location.hash) ?? undefined,
-    () => store.loadScene().catch(() => undefined),
-    async () => new TextDecoder().decode(await fetchBytes('scenes/office.json')),
+    async () => hashScene,
+    () => savedScene,
+    async () => (await (office ?? fetchBytes('scenes/office.json').then((b) => new TextDecoder().decode(b)))),
   ];
   for (const c of candidates) {
     const json = await c();
     if (!json) continue;
     try {
-      app.setScene(json);
+      await setSceneJson(json);
       break;
     } catch (e) {
       showAlert(`scene not loaded: ${errText(e)}`);
@@ -693,21 +901,48 @@ async function start(): Promise<void> {
   wireControls();
   dirty = true;
   hooks.ready = true;
+  mark('scene');
+}
+
+/** The glossy methods need the LTC table: fetched on first use (not before the first frame). */
+let ltcLoading: Promise<void> | null = null;
+/** A method change waiting for the LTC table (the page is busy meanwhile). */
+let methodPending: Promise<void> | null = null;
+let ltcBytes: Uint8Array | null = null;
+function isGlossy(method: string): boolean {
+  return method === 'cubature+ltc' || method === 'specular-reference';
+}
+async function ensureLtc(method: string): Promise<void> {
+  if (!isGlossy(method) || !app || app.hasLtcTable()) return;
+  ltcLoading ??= (ltcBytes ? Promise.resolve(ltcBytes) : fetchBytes('ltc/ggx.bin')).then((b) => {
+    ltcBytes = b;
+    app?.setLtcTable(b);
+  }).finally(() => { ltcLoading = null; });
+  await ltcLoading;
+}
+
+/** `setScene`, after fetching the LTC table when the scene's method is glossy. */
+async function setSceneJson(json: string): Promise<void> {
+  let method = '';
+  try {
+    method = String((JSON.parse(json) as { method?: unknown }).method ?? '');
+  } catch {
+    /* setScene names the JSON error */
+  }
+  await ensureLtc(method);
+  app!.setScene(json);
 }
 
 window.addEventListener('hashchange', () => {
   const json = sceneFromHash(location.hash);
   if (!app || !json || json === app.sceneJson()) return;
-  try {
-    app.setScene(json);
+  setSceneJson(json).then(() => {
     clearAlert();
     selectedLum = -1;
     syncRoomInputs();
     syncSelection();
     changed();
-  } catch (e) {
-    showAlert(`scene in the link not loaded: ${errText(e)}`);
-  }
+  }, (e: unknown) => showAlert(`scene in the link not loaded: ${errText(e)}`));
 });
 
 requestAnimationFrame(loop);

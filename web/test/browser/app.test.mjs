@@ -60,14 +60,14 @@ test('page loads without console errors, gets a WebGPU adapter and draws the fir
   const { page, context, errors } = await openApp(env);
   const info = await page.evaluate(async () => {
     const a = await navigator.gpu.requestAdapter();
-    return { vendor: a?.info.vendor ?? null, stats: document.getElementById('stats').textContent, first: window.polylight.firstLitFrameMs };
+    return { vendor: a?.info.vendor ?? null, stats: document.getElementById("stats").textContent, first: window.polylight.firstLitFrameMs, timings: window.polylight.timings };
   });
   assert.ok(info.vendor !== null, 'no WebGPU adapter');
   const scene = JSON.parse(await page.evaluate(() => window.polylight.app().sceneJson()));
   assert.ok(info.stats.includes(`cubature · ${scene.luminaires.length} luminaires · ${info.vendor}`), info.stats);
   assert.ok(scene.luminaires.length > 0, 'the office scene has no luminaires');
   assert.ok(info.first > 0, 'no frame drawn');
-  console.log(`first lit frame on screen ${info.first.toFixed(0)} ms after navigation start; stats "${info.stats}"`);
+  console.log(`first lit frame on screen ${info.first.toFixed(0)} ms after navigation start (steps: ${JSON.stringify(info.timings)}); stats "${info.stats}"`);
   assert.equal(await page.locator('#no-webgpu').isHidden(), true);
   assert.equal(await page.locator('[role=alert]').isHidden(), true);
   assert.ok((await libCount(page)) >= 3, 'built-in luminaires missing from the library');
@@ -190,7 +190,7 @@ test('switching #method changes the picture', async () => {
   const { page, context, errors } = await openApp(env);
   await settle(page);
   const values = await page.locator('#method option').evaluateAll((o) => o.map((x) => x.value));
-  assert.deepEqual(values, ['point', 'structured', 'mrp', 'closest', 'cubature-eq9', 'cubature', 'cubature-dotout', 'mc', 'reference', 'lambert', 'cubature-adaptive', 'auto']);
+  assert.deepEqual(values, ['point', 'structured', 'mrp', 'closest', 'cubature-eq9', 'cubature', 'cubature-dotout', 'mc', 'reference', 'lambert', 'cubature-adaptive', 'auto', 'cubature+ltc', 'specular-reference']);
   await page.selectOption('#view', 'illuminance');
   await settle(page);
   const cub = await canvasPixels(page);
