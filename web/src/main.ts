@@ -52,6 +52,8 @@ const hooks = {
   timings: {} as Record<string, number>,
   app: () => app, library: () => [...library.keys()], stats: () => lastStats,
   /** True while a change waits to be drawn or a progressive method refines the picture. */
+  /** True until every change is drawn at the final resolution (progressive methods may go on accumulating). */
+  refining: () => dirty || restart || methodPending !== null || recovering || refineTarget() >= 0,
   busy: () => dirty || restart || methodPending !== null || inFlight || recovering || (lastStats?.accumulating ?? false) || refineTarget() >= 0,
 };
 (window as unknown as { polylight: typeof hooks }).polylight = hooks;
@@ -194,6 +196,27 @@ function pickAt(clientX: number, clientY: number): Pick | null {
   return s ? (JSON.parse(s) as Pick) : null;
 }
 
+/**
+ * The luminaire under the cursor, or −1. In perspective, the one drawn there (`App.luminaireAt`);
+ * in plan view — a map of the room, the camera just below the ceiling — the one whose floor point
+ * (x, y, 0) is within 14 CSS pixels.
+ */
+function luminaireUnder(clientX: number, clientY: number): number {
+  const p = devicePx({ clientX, clientY });
+  if (!plan) return app!.luminaireAt(p.x, p.y);
+  const r = canvas.getBoundingClientRect();
+  const cssPerPx = r.width / canvas.width;
+  let best = -1;
+  let bestD = 14;
+  scene().luminaires.forEach((l, i) => {
+    const q = app!.project(l.position[0], l.position[1], 0);
+    if (!q || q.length !== 2) return;
+    const d = Math.hypot((q[0]! - p.x) * cssPerPx, (q[1]! - p.y) * cssPerPx);
+    if (d <= bestD) [best, bestD] = [i, d];
+  });
+  return best;
+}
+
 /** Where the camera ray through the cursor crosses the plane z = `z` (x, y), or null. */
 function pointAtHeight(clientX: number, clientY: number, z: number): [number, number] | null {
   const hit = pickAt(clientX, clientY);
@@ -212,7 +235,7 @@ canvas.addEventListener('pointerdown', (e) => {
   if (!app) return;
   canvas.setPointerCapture(e.pointerId);
   const p = devicePx(e);
-  const hitLum = app.luminaireAt(p.x, p.y);
+  const hitLum = luminaireUnder(e.clientX, e.clientY);
   let mode: 'rotate' | 'pan' | 'move' = e.button === 2 || e.shiftKey || plan ? 'pan' : 'rotate';
   if (hitLum >= 0 && e.button === 0) {
     selectedLum = hitLum;
@@ -232,9 +255,16 @@ canvas.addEventListener('pointermove', (e) => {
   if (drag.mode === 'move') {
     const s = scene();
     const l = selectedLum >= 0 ? s.luminaires[selectedLum] : undefined;
-    // the luminaire follows the cursor in its own horizontal plane (no parallax: the point under
-    // the cursor at the luminaire's height, on the camera ray through the picked surface point)
-    const q = l ? pointAtHeight(e.clientX, e.clientY, l.position[2]) : null;
+    // in plan view the luminaire goes to the floor point under the cursor (a map); in perspective it
+    // follows the cursor in its own horizontal plane (no parallax: the point at the luminaire's
+    // height on the camera ray through the picked surface point)
+    let q: [number, number] | null = null;
+    if (l && plan) {
+      const hit = pickAt(e.clientX, e.clientY);
+      if (hit) q = [hit.point[0], hit.point[1]];
+    } else if (l) {
+      q = pointAtHeight(e.clientX, e.clientY, l.position[2]);
+    }
     if (l && q) {
       try {
         app.moveLuminaire(selectedLum, clamp(q[0], 0, s.room.size[0]), clamp(q[1], 0, s.room.size[1]), l.position[2]);
@@ -415,10 +445,18 @@ function wireControls(): void {
   });
   $<HTMLInputElement>('height').addEventListener('change', (e) => {
     if (selectedLum < 0) return;
-    const l = scene().luminaires[selectedLum];
+    const s = scene();
+    const l = s.luminaires[selectedLum];
     if (!l) return;
+    const z = Number((e.target as HTMLInputElement).value);
+    if (!(z > 0 && z <= s.room.size[2])) {
+      showAlert(`height: ${(e.target as HTMLInputElement).value} m is not within the room (above 0, at most the ceiling at ${s.room.size[2]} m)`);
+      (e.target as HTMLInputElement).value = l.position[2].toFixed(3);
+      return;
+    }
     try {
-      app!.moveLuminaire(selectedLum, l.position[0], l.position[1], Number((e.target as HTMLInputElement).value));
+      app!.moveLuminaire(selectedLum, l.position[0], l.position[1], z);
+      clearAlert();
       changed();
     } catch (err) {
       showAlert(errText(err));
@@ -621,6 +659,10 @@ let level = 0;
 /** A change to the scene, camera, method or size: the next frame restarts from a fast level. */
 let restart = true;
 const msPerPixel = new Map<string, number>();
+/** The last measured cost, the estimate for what was not measured yet. */
+let anyMsPerPixel: number | undefined;
+/** Where the refinement stopped for a cost key (kept, so that the picture's resolution is stable). */
+const finalLevel = new Map<string, number>();
 const compiled = new Set<string>();
 
 function fullSize(): [number, number] {
@@ -651,7 +693,7 @@ function costKey(): string {
 }
 /** Estimated GPU time (ms) of a frame at level k, or null while unknown. */
 function estimateMs(k: number): number | null {
-  const m = msPerPixel.get(costKey());
+  const m = msPerPixel.get(costKey()) ?? anyMsPerPixel;
   return m === undefined ? null : m * pixelsAt(k);
 }
 /** The finest level whose estimated time is ≤ `ms` (the coarsest while unknown). */
@@ -665,6 +707,8 @@ function levelWithin(ms: number): number {
 }
 /** The level the refinement goes to next, or −1 when it is done. */
 function refineTarget(): number {
+  const fin = finalLevel.get(costKey());
+  if (fin !== undefined) return level > fin ? level - 1 : -1;
   if (level <= 0) return -1;
   const e = estimateMs(level - 1);
   // unknown cost (the first frames compiled their pipelines): one step, and it is measured
@@ -685,6 +729,7 @@ function resize(): void {
   }
 }
 window.addEventListener('resize', () => {
+  finalLevel.clear();
   if (app && plan) applyCamera();
   restart = true;
   dirty = true;
@@ -717,6 +762,8 @@ function loop(): void {
       resize();
       dirty = true;
       fresh = true;
+    } else if (!finalLevel.has(costKey()) && msPerPixel.has(costKey())) {
+      finalLevel.set(costKey(), level);
     }
   }
   if (!dirty && !accumulating) return;
@@ -747,6 +794,7 @@ function loop(): void {
       const m = gpuMs / px;
       const old = msPerPixel.get(key);
       msPerPixel.set(key, old === undefined ? m : 0.5 * (old + m));
+      anyMsPerPixel = msPerPixel.get(key);
     }
     if (app === a) showStats();
   }, () => { inFlight = false; });

@@ -87,10 +87,13 @@ export async function openApp(env, { hash = '', width = 480, height = 300 } = {}
 }
 
 /**
- * Waits until every change has been drawn (for progressive methods: `n` more frames), then two
- * animation frames so that the last frame is on screen.
+ * Waits until every change has been drawn at its final resolution (for progressive methods: `n`
+ * more frames), then two animation frames so that the last frame is on screen.
  */
 export async function settle(page, n = 2) {
+  // first the change at its final resolution (web/src/main.ts: progressive resolution), then
+  // the frame drawn (or n more frames of a progressive method)
+  await page.waitForFunction(() => !window.polylight.refining(), null, { timeout: 180000, polling: 'raf' });
   const f0 = await page.evaluate(() => window.polylight.frames);
   await page.waitForFunction(
     ([f, n]) => !window.polylight.busy() || window.polylight.frames >= f + n,

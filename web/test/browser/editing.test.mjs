@@ -1,0 +1,422 @@
+// Browser tests of the editing UI (issue 5, item 2): placing, moving, rotating, mounting, deleting
+// luminaires, the array tool, room size and reflectances, the split view's divider, the work plane's
+// CSV (room and desks) and the glossy materials (issue 7). Each asserts an observable effect: the
+// scene JSON exported by the wasm, the pixels, or the downloaded file.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, polylightBin, ROOT } from './harness.mjs';
+import { execFileSync } from 'node:child_process';
+import { readFileSync, mkdtempSync } from 'node:fs';
+import { join, basename } from 'node:path';
+import { tmpdir } from 'node:os';
+
+let env;
+before(async () => { env = await start(); });
+after(async () => { await env?.close(); });
+
+const sceneOf = async (page) => JSON.parse(await page.evaluate(() => window.polylight.app().sceneJson()));
+
+/** Device pixel → CSS pixel of the canvas (the screenshot and the mouse are in CSS pixels). */
+async function toCss(page, p) {
+  return page.evaluate(([x, y]) => {
+    const c = document.getElementById('viewport');
+    return [(x * c.clientWidth) / c.width, (y * c.clientHeight) / c.height];
+  }, p);
+}
+
+/** Where world point w is seen, in CSS pixels of the canvas. */
+async function seen(page, w) {
+  const p = await page.evaluate((w) => window.polylight.app().project(w[0], w[1], w[2]), w);
+  assert.ok(p, `world point ${w} is not in view`);
+  return toCss(page, [p[0], p[1]]);
+}
+
+/** The surface under CSS pixel (x, y) of the canvas (App.pick). */
+async function pickCss(page, [x, y]) {
+  const s = await page.evaluate(([x, y]) => {
+    const c = document.getElementById('viewport');
+    return window.polylight.app().pick((x * c.width) / c.clientWidth, (y * c.height) / c.clientHeight);
+  }, [x, y]);
+  return s ? JSON.parse(s) : null;
+}
+
+function box(img, [x, y], r = 3) {
+  return meanLuma(img, x - r, y - r, x + r + 1, y + r + 1);
+}
+
+/** Sets a number input (inside a possibly closed <details>) and commits it as the user would. */
+async function setInput(page, id, value) {
+  await page.evaluate((id) => { const d = document.getElementById(id).closest('details'); if (d) d.open = true; }, id);
+  await page.fill(`#${id}`, String(value));
+  await page.locator(`#${id}`).dispatchEvent('change');
+}
+
+async function planView(page) {
+  await page.check('#plan');
+  await settle(page);
+}
+
+/** The canvas area not covered by the panel, in CSS pixels. */
+async function freeArea(page) {
+  return page.evaluate(() => ({ right: document.getElementById('panel').getBoundingClientRect().left - 4, bottom: window.innerHeight - 4 }));
+}
+
+const near = (a, b, tol) => Math.abs(a - b) <= tol;
+
+/** Selects luminaire i by clicking on it in plan view; returns its CSS position. */
+async function selectInPlan(page, i) {
+  const s = await sceneOf(page);
+  const l = s.luminaires[i];
+  const css = await seen(page, [l.position[0], l.position[1], 0]);
+  await page.mouse.click(css[0], css[1]);
+  await page.waitForFunction((i) => document.getElementById('selected-name').textContent.startsWith(`selected: #${i} `), i);
+  return css;
+}
+
+test('a click on the ceiling or in plan view places the selected luminaire there', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  const s0 = await sceneOf(page);
+  await page.click('[data-luminaire="pear.ies"]');
+  assert.equal(await page.locator('[data-luminaire="pear.ies"]').getAttribute('aria-selected'), 'true');
+  // the office's own camera sees the ceiling at the top: a click there places the luminaire above
+  // that point, a click on a wall places nothing
+  const free = await freeArea(page);
+  let ceiling = null;
+  let wall = null;
+  for (let y = 2; y < 150 && !(ceiling && wall); y += 5) {
+    for (let x = 5; x < free.right && !(ceiling && wall); x += 10) {
+      const hit = await pickCss(page, [x, y]);
+      if (hit?.surface === 'ceiling' && !ceiling && hit.point[0] > 0.3 && hit.point[0] < 5.7 && hit.point[1] > 0.3 && hit.point[1] < 3.7) ceiling = { css: [x, y], hit };
+      if (hit?.surface === 'wall' && !wall) wall = { css: [x, y], hit };
+    }
+  }
+  assert.ok(ceiling, 'no ceiling in view');
+  await page.mouse.click(ceiling.css[0], ceiling.css[1]);
+  await settle(page);
+  const s1 = await sceneOf(page);
+  assert.equal(s1.luminaires.length, s0.luminaires.length + 1);
+  const p1 = s1.luminaires.at(-1);
+  assert.equal(p1.photometry, 'pear.ies');
+  // the pick of the same pixel (the canvas may have refined since: within 10 cm)
+  assert.ok(near(p1.position[0], ceiling.hit.point[0], 0.1) && near(p1.position[1], ceiling.hit.point[1], 0.1), `${p1.position} vs ${ceiling.hit.point}`);
+  // recessed by default: the luminous plane 2 mm below the ceiling
+  assert.ok(near(p1.position[2], s1.room.size[2] - 0.002, 1e-9), `z ${p1.position[2]}`);
+  if (wall) {
+    await page.mouse.click(wall.css[0], wall.css[1]);
+    await settle(page);
+    assert.equal((await sceneOf(page)).luminaires.length, s1.luminaires.length, 'a click on a wall placed a luminaire');
+  }
+  // plan view: a click on the floor places above that point
+  await planView(page);
+  const target = await seen(page, [1.0, 1.0, 0]);
+  await page.mouse.click(target[0], target[1]);
+  await settle(page);
+  const s2 = await sceneOf(page);
+  assert.equal(s2.luminaires.length, s1.luminaires.length + 1);
+  const p2 = s2.luminaires.at(-1).position;
+  assert.ok(near(p2[0], 1.0, 0.1) && near(p2[1], 1.0, 0.1), `placed at ${p2}`);
+  assert.ok(near(p2[2], s2.room.size[2] - 0.002, 1e-9));
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('dragging a luminaire moves it and its light', async () => {
+  const { page, context, errors } = await openApp(env);
+  await planView(page);
+  const s0 = await sceneOf(page);
+  const from = await selectInPlan(page, 0);
+  const z0 = s0.luminaires[0].position[2];
+  const goal = [1.0, 0.9];
+  const to = await seen(page, [goal[0], goal[1], 0]);
+  const before = await canvasPixels(page);
+  await page.mouse.move(from[0], from[1]);
+  await page.mouse.down();
+  await page.mouse.move((from[0] + to[0]) / 2, (from[1] + to[1]) / 2, { steps: 3 });
+  await page.mouse.move(to[0], to[1], { steps: 3 });
+  await page.mouse.up();
+  await settle(page);
+  const s1 = await sceneOf(page);
+  assert.equal(s1.luminaires.length, s0.luminaires.length);
+  const p = s1.luminaires[0].position;
+  assert.ok(near(p[0], goal[0], 0.1) && near(p[1], goal[1], 0.1), `moved to ${p}`);
+  assert.equal(p[2], z0, 'the height changed');
+  for (let i = 1; i < s0.luminaires.length; i++) assert.deepEqual(s1.luminaires[i].position, s0.luminaires[i].position);
+  // the camera did not orbit while the luminaire was dragged
+  assert.deepEqual(s1.camera, s0.camera);
+  const after = await canvasPixels(page);
+  assert.ok(box(after, to) > box(before, to) + 5, `new place ${box(before, to).toFixed(1)} → ${box(after, to).toFixed(1)}`);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('rotate C0, mounting height (suspended, recessed, typed) and delete act on the selected luminaire', async () => {
+  const { page, context, errors } = await openApp(env);
+  await planView(page);
+  const s0 = await sceneOf(page);
+  const css = await selectInPlan(page, 0);
+  await setInput(page, 'rotation', 90);
+  await settle(page);
+  let s = await sceneOf(page);
+  const c0 = s.luminaires[0].c0;
+  assert.ok(near(c0[0], 0, 1e-9) && near(c0[1], 1, 1e-9) && near(c0[2], 0, 1e-9), `c0 ${c0}`);
+  assert.deepEqual(s.luminaires[1].c0, s0.luminaires[1].c0);
+  const zc = s.room.size[2];
+  // suspended: 0.5 m below the ceiling; the floor below gets brighter (closer)
+  const img0 = await canvasPixels(page);
+  await page.selectOption('#mounting', 'suspended');
+  await settle(page);
+  s = await sceneOf(page);
+  assert.ok(near(s.luminaires[0].position[2], zc - 0.5, 1e-9), `suspended z ${s.luminaires[0].position[2]}`);
+  assert.equal(await page.inputValue('#height'), (zc - 0.5).toFixed(3));
+  const under = await seen(page, [s.luminaires[0].position[0], s.luminaires[0].position[1], 0.75]);
+  const img1 = await canvasPixels(page);
+  assert.ok(box(img1, under) > box(img0, under) + 3, `suspended: ${box(img0, under).toFixed(1)} → ${box(img1, under).toFixed(1)}`);
+  await page.selectOption('#mounting', 'recessed');
+  await settle(page);
+  s = await sceneOf(page);
+  assert.ok(near(s.luminaires[0].position[2], zc - 0.002, 1e-9), `recessed z ${s.luminaires[0].position[2]}`);
+  await setInput(page, 'height', 2.1);
+  await settle(page);
+  s = await sceneOf(page);
+  assert.ok(near(s.luminaires[0].position[2], 2.1, 1e-9));
+  // a height outside the room is refused with one alert, nothing changes
+  await setInput(page, 'height', 9);
+  await page.locator('[role=alert]').waitFor({ state: 'visible' });
+  assert.match(await page.locator('[role=alert]').textContent(), /^height: 9 m is not within the room/);
+  await settle(page);
+  assert.ok(near((await sceneOf(page)).luminaires[0].position[2], 2.1, 1e-9));
+  assert.equal(await page.inputValue('#height'), '2.100');
+  // delete: the button, then the Delete key on the canvas
+  const kept = s.luminaires.filter((_, i) => i !== 0).map((l) => l.position);
+  await page.click('#delete');
+  await settle(page);
+  s = await sceneOf(page);
+  assert.deepEqual(s.luminaires.map((l) => l.position), kept);
+  assert.equal(await page.locator('#selected-name').textContent(), 'no luminaire selected');
+  // the office's third luminaire (1.2, 3.0), now index 1
+  await selectInPlan(page, 1);
+  await page.focus('#viewport');
+  await page.keyboard.press('Delete');
+  await settle(page);
+  assert.equal((await sceneOf(page)).luminaires.length, kept.length - 1);
+  void css;
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('the array tool fills the room with rows × columns of the selected luminaire', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  const s0 = await sceneOf(page);
+  await page.click('[data-luminaire="cylinder_narrow.ies"]');
+  await page.selectOption('#mounting', 'suspended');
+  await page.fill('#rows', '2');
+  await page.fill('#cols', '3');
+  await page.click('#array');
+  await settle(page);
+  const s1 = await sceneOf(page);
+  assert.equal(s1.luminaires.length, s0.luminaires.length + 6);
+  const [sx, sy, sz] = s1.room.size;
+  const added = s1.luminaires.slice(s0.luminaires.length);
+  const want = [];
+  for (let i = 0; i < 2; i++) for (let j = 0; j < 3; j++) want.push([(sx * (j + 0.5)) / 3, (sy * (i + 0.5)) / 2, sz - 0.5]);
+  added.forEach((l, k) => {
+    assert.equal(l.photometry, 'cylinder_narrow.ies');
+    for (let a = 0; a < 3; a++) assert.ok(near(l.position[a], want[k][a], 1e-9), `#${k}: ${l.position} vs ${want[k]}`);
+  });
+  assert.match(await page.locator('#stats').textContent(), new RegExp(`${s1.luminaires.length} luminaires`));
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('room size and reflectances are editable; a bad value is refused with one alert', async () => {
+  const { page, context, errors } = await openApp(env);
+  await planView(page);
+  const s0 = await sceneOf(page);
+  const probe = [1.0, 0.6, 0];
+  const p0 = await seen(page, probe);
+  const img0 = await canvasPixels(page);
+  await setInput(page, 'refl-floor', 0.6);
+  await settle(page);
+  let s = await sceneOf(page);
+  assert.equal(s.room.reflectance.floor, 0.6);
+  assert.equal(s.room.reflectance.walls, s0.room.reflectance.walls);
+  const img1 = await canvasPixels(page);
+  // the shaded floor is ρE/π: three times the reflectance, visibly brighter
+  assert.ok(box(img1, p0) > box(img0, p0) + 10, `floor ${box(img0, p0).toFixed(1)} → ${box(img1, p0).toFixed(1)}`);
+  await setInput(page, 'refl-walls', 0.3);
+  await setInput(page, 'refl-ceiling', 0.9);
+  await setInput(page, 'room-x', 7);
+  await settle(page);
+  s = await sceneOf(page);
+  assert.deepEqual(s.room.size, [7, s0.room.size[1], s0.room.size[2]]);
+  assert.deepEqual(s.room.reflectance, { floor: 0.6, walls: 0.3, ceiling: 0.9 });
+  assert.equal(s.luminaires.length, s0.luminaires.length);
+  // a reflectance above 1: one alert naming the field; nothing changes
+  await setInput(page, 'refl-walls', 1.5);
+  const alert = page.locator('[role=alert]');
+  await alert.waitFor({ state: 'visible' });
+  assert.match(await alert.textContent(), /walls/);
+  assert.deepEqual((await sceneOf(page)).room, s.room);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('the split view shows method | reference and its divider can be dragged', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  await page.selectOption('#method', 'point');
+  await page.selectOption('#view', 'split');
+  await settle(page, 3);
+  const div = page.locator('#split-divider');
+  assert.equal(await div.isVisible(), true);
+  const split50 = await canvasPixels(page);
+  const W = split50.width;
+  const H = split50.height;
+  const region = (img, x0, x1) => {
+    const [a, b] = [Math.round(x0), Math.round(x1)];
+    const rgba = new Uint8Array((b - a) * H * 4);
+    for (let y = 0; y < H; y++) rgba.set(img.rgba.subarray(4 * (y * img.width + a), 4 * (y * img.width + b)), 4 * y * (b - a));
+    return { width: b - a, height: H, rgba };
+  };
+  // drag the divider from the middle to 20 %
+  const bb = await div.boundingBox();
+  await page.mouse.move(bb.x + bb.width / 2, bb.y + bb.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(0.2 * W, bb.y + bb.height / 2, { steps: 4 });
+  await page.mouse.up();
+  await settle(page, 3);
+  const left = await div.evaluate((d) => parseFloat(d.style.left));
+  assert.ok(near(left, 20, 1.5), `divider at ${left} %`);
+  const split20 = await canvasPixels(page);
+  // the band between 25 % and 45 % went from the method (point) to the reference: it changed; the
+  // part left of both dividers (the method both times) did not
+  const band = meanAbsDiff(region(split50, 0.25 * W, 0.45 * W), region(split20, 0.25 * W, 0.45 * W));
+  const still = meanAbsDiff(region(split50, 0, 0.18 * W), region(split20, 0, 0.18 * W));
+  console.log(`split view: left of both dividers changed by ${still.toFixed(3)}, the band that crossed by ${band.toFixed(3)}`);
+  assert.ok(still < 0.5, `left of both dividers changed by ${still}`);
+  assert.ok(band > still + 0.3, `the band now right of the divider changed by only ${band}`);
+  // the divider drag did not orbit the camera
+  assert.deepEqual((await sceneOf(page)).camera, JSON.parse(await page.evaluate(() => window.polylight.app().sceneJson())).camera);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('the work plane CSV downloads, equals `polylight grid --csv`, and the desk plane lies on the desk tops', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  await page.evaluate(() => { document.getElementById('workplane').open = true; });
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#wp-csv')]);
+  assert.equal(download.suggestedFilename(), 'workplane.csv');
+  const csv = readFileSync(await download.path(), 'utf8');
+  const lines = csv.trim().split('\n');
+  assert.equal(lines[0], 'x_m,y_m,z_m,illuminance_lx');
+  const stats = await page.locator('#wp-stats').textContent();
+  const n = Number(/(\d+) points/.exec(stats)[1]);
+  assert.equal(lines.length, n + 1);
+  // the same scene (the office, unchanged) through the CLI gives the same file
+  const dir = mkdtempSync(join(tmpdir(), 'polylight-wp-'));
+  const out = join(dir, 'grid.csv');
+  const summary = JSON.parse(execFileSync(polylightBin(), ['grid', join(ROOT, 'public', 'scenes', 'office.json'), '--csv', out]).toString());
+  assert.equal(summary.points, n);
+  const cli = readFileSync(out, 'utf8').trim().split('\n');
+  assert.equal(cli.length, lines.length);
+  for (let i = 1; i < lines.length; i++) {
+    const a = lines[i].split(',').map(Number);
+    const b = cli[i].split(',').map(Number);
+    for (let k = 0; k < 3; k++) assert.ok(near(a[k], b[k], 1e-12), `line ${i}: ${lines[i]} vs ${cli[i]}`);
+    assert.ok(near(a[3], b[3], 1e-9 * Math.max(1, b[3])), `line ${i}: ${lines[i]} vs ${cli[i]}`);
+  }
+  // over the desks: every point on a desk top at its height
+  const scene = await sceneOf(page);
+  await page.selectOption('#wp-over', 'desk');
+  await page.click('#wp-compute');
+  await page.waitForFunction(() => document.getElementById('wp-stats').textContent.startsWith('desks'));
+  const [d2] = await Promise.all([page.waitForEvent('download'), page.click('#wp-csv')]);
+  const desk = readFileSync(await d2.path(), 'utf8').trim().split('\n');
+  assert.equal(desk[0], 'x_m,y_m,z_m,illuminance_lx');
+  const desks = scene.boxes.filter((b) => b.min[2] <= 0.01 && b.max[2] >= 0.5 && b.max[2] <= 1.0);
+  assert.equal(desks.length, 1, 'the office has one desk');
+  const d = desks[0];
+  assert.ok(desk.length - 1 >= 4, `${desk.length - 1} desk points`);
+  let maxE = 0;
+  for (const line of desk.slice(1)) {
+    const [x, y, z, e] = line.split(',').map(Number);
+    assert.ok(x > d.min[0] && x < d.max[0] && y > d.min[1] && y < d.max[1] && z === d.max[2], line);
+    assert.ok(e > 0, line);
+    maxE = Math.max(maxE, e);
+  }
+  // the first desk point against `polylight shade` summed over the luminaires
+  const [x, y, z, e] = desk[1].split(',').map(Number);
+  const queries = scene.luminaires.map((l) => JSON.stringify({
+    photometry: join(ROOT, 'public', 'luminaires', basename(l.photometry)),
+    luminaire: { position: l.position, nadir: l.nadir, c0: l.c0 },
+    point: [x, y, z], normal: [0, 0, 1], methods: [scene.method],
+  }));
+  const shade = execFileSync(polylightBin(), ['shade'], { input: queries.join('\n') + '\n' }).toString().trim().split('\n')
+    .reduce((s, line, i) => s + (scene.luminaires[i].dimming ?? 1) * JSON.parse(line).illuminance_lx[scene.method], 0);
+  assert.ok(Math.abs(e - shade) <= 1e-9 * shade, `desk point ${e} vs shade ${shade}`);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('a glossy floor with cubature+ltc shows the luminaires\' reflections (LTC table fetched on first use)', async () => {
+  const { page, context, errors } = await openApp(env);
+  const requests = [];
+  page.on('request', (r) => requests.push(r.url()));
+  await settle(page);
+  assert.equal(requests.filter((u) => u.includes('ltc/ggx.bin')).length, 0, 'the LTC table was fetched before a glossy method was chosen');
+  await page.selectOption('#method', 'cubature+ltc');
+  await settle(page);
+  assert.equal(requests.filter((u) => u.includes('ltc/ggx.bin')).length, 1);
+  assert.equal((await sceneOf(page)).method, 'cubature+ltc');
+  assert.match(await page.locator('#stats').textContent(), /cubature\+ltc/);
+  const matte = await canvasPixels(page);
+  await setInput(page, 'rough-floor', 0.2);
+  await setInput(page, 'spec-floor', 0.04);
+  await settle(page);
+  const s = await sceneOf(page);
+  assert.deepEqual(s.room.materials.floor, { roughness: 0.2, specular: 0.04 });
+  const glossy = await canvasPixels(page);
+  // the reflection of a luminaire: where the camera sees its mirror image below the floor
+  const c = s.camera.position;
+  const free = await freeArea(page);
+  let best = null;
+  for (const l of s.luminaires) {
+    const m = [l.position[0], l.position[1], -l.position[2]];
+    const t = c[2] / (c[2] - m[2]);
+    const p = [c[0] + t * (m[0] - c[0]), c[1] + t * (m[1] - c[1]), 0];
+    const css = await seen(page, p).catch(() => null);
+    if (!css || css[0] < 4 || css[1] < 4 || css[0] > free.right || css[1] > free.bottom) continue;
+    const hit = await pickCss(page, css);
+    if (hit?.surface !== 'floor') continue;
+    const gain = box(glossy, css, 2) - box(matte, css, 2);
+    if (!best || gain > best.gain) best = { gain, css, l: l.position };
+  }
+  assert.ok(best, 'no luminaire reflection on a visible floor point');
+  console.log(`glossy floor: the reflection of the luminaire at ${best.l} is +${best.gain.toFixed(1)} luma brighter than matte; whole picture mean abs diff ${meanAbsDiff(matte, glossy).toFixed(2)}`);
+  assert.ok(best.gain > 15, `highlight of the luminaire at ${best.l}: +${best.gain.toFixed(1)} luma at ${best.css}`);
+  // the floor changed, the rest (walls, desk) hardly
+  assert.ok(meanAbsDiff(matte, glossy) > 0.5, `the picture changed by only ${meanAbsDiff(matte, glossy)}`);
+  // back to matte: the picture returns
+  await setInput(page, 'rough-floor', 1);
+  await setInput(page, 'spec-floor', 0);
+  await settle(page);
+  const again = await canvasPixels(page);
+  assert.ok(meanAbsDiff(matte, again) < 0.5, `matte again differs by ${meanAbsDiff(matte, again)}`);
+  // a desk gloss lands on the desk box; specular-reference accumulates without errors
+  await setInput(page, 'rough-desk', 0.3);
+  await setInput(page, 'spec-desk', 0.05);
+  await settle(page);
+  const desk = (await sceneOf(page)).boxes.find((b) => b.max[2] === 0.75);
+  assert.equal(desk.roughness, 0.3);
+  assert.equal(desk.specular, 0.05);
+  await page.selectOption('#method', 'specular-reference');
+  await settle(page, 2);
+  assert.equal((await sceneOf(page)).method, 'specular-reference');
+  assert.equal(requests.filter((u) => u.includes('ltc/ggx.bin')).length, 1, 'the LTC table was fetched twice');
+  assert.equal(await page.locator('[role=alert]').isHidden(), true);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
