@@ -707,12 +707,15 @@ function levelWithin(ms: number): number {
 }
 /** The level the refinement goes to next, or −1 when it is done. */
 function refineTarget(): number {
-  const fin = finalLevel.get(costKey());
-  if (fin !== undefined) return level > fin ? level - 1 : -1;
   if (level <= 0) return -1;
+  // where a fast GPU may jump at once: the finest level within the interactive budget
+  const jump = Math.min(level - 1, levelWithin(PREVIEW_MS));
+  const fin = finalLevel.get(costKey());
+  if (fin !== undefined) return level > fin ? Math.max(fin, jump) : -1;
   const e = estimateMs(level - 1);
   // unknown cost (the first frames compiled their pipelines): one step, and it is measured
-  return e === null || e <= REFINE_MS ? level - 1 : -1;
+  if (e === null) return level - 1;
+  return e <= REFINE_MS ? jump : -1;
 }
 
 function resize(): void {
@@ -855,6 +858,7 @@ async function recover(): Promise<void> {
     const fresh = await App.create(canvas);
     for (const item of library.values()) fresh.loadPhotometry(item.name, item.bytes);
     if (ltcBytes) fresh.setLtcTable(ltcBytes);
+    compiled.clear(); // a new device compiles its pipelines again
     fresh.setScene(json);
     fresh.setView(view);
     fresh.resize(canvas.width, canvas.height);
