@@ -651,7 +651,7 @@ function download(name: string, text: string, type: string): void {
 // the next change never waits behind more than about REFINE_MS of GPU work. Every frame is the
 // selected method's own shader at that size; the estimate is the measured GPU time per pixel of
 // the method (frames that compiled a pipeline are not counted).
-const FIRST_FRAME_PIXELS = 1500;
+const FIRST_FRAME_PIXELS = 800;
 const PREVIEW_MS = 60;
 const REFINE_MS = 1000;
 const MAX_WIDTH = 2048;
@@ -899,23 +899,29 @@ async function start(): Promise<void> {
   const office = hashScene ? null : fetchBytes('scenes/office.json').then((b) => new TextDecoder().decode(b));
   builtins.catch(() => {});
   office?.catch(() => {});
-  const wasm = init({ module_or_path: new URL('pkg/polylight_bg.wasm', location.href) });
-  const adapter = await navigator.gpu.requestAdapter();
+  // the wasm module compiles and its device comes up (App.create requests its own adapter) while
+  // the page reads the adapter that index.html's first script requested
+  const created = init({ module_or_path: new URL('pkg/polylight_bg.wasm', location.href) }).then(() => {
+    mark('wasm');
+    resize();
+    return App.create(canvas);
+  });
+  created.catch(() => {});
+  const early = (window as unknown as { polylightAdapter?: Promise<GPUAdapter | null> | null }).polylightAdapter;
+  const adapter = await (early ?? navigator.gpu.requestAdapter());
   if (!adapter) {
     noWebGpu('navigator.gpu.requestAdapter() returned no adapter (WebGPU is disabled or the GPU is blocked).');
     return;
   }
   mark('adapter');
   adapterText = [adapter.info.vendor, adapter.info.architecture].filter(Boolean).join(' ') || 'WebGPU adapter';
-  await wasm;
-  mark('wasm');
-  resize();
   try {
-    app = await App.create(canvas);
+    app = await created;
   } catch (e) {
     noWebGpu(errText(e));
     return;
   }
+  mark('app');
   app.resize(canvas.width, canvas.height);
   // the default method's pipeline compiles on the GPU while the page loads the library
   try {
