@@ -158,3 +158,57 @@ export function clamp(v: number, lo: number, hi: number): number {
 export function wrapDeg(v: number): number {
   return ((v % 360) + 360) % 360;
 }
+
+// ---------- progressive resolution (web/src/main.ts) ----------
+// Level k renders at 2^(−k/2) × the full size (level 0), so each level has about half the pixels of
+// the one below it. The cost estimate is a measured GPU time per pixel (ms).
+
+/** The frame size at level `k` for a full size `full` (width, height in device pixels). */
+export function levelSize(full: [number, number], k: number): [number, number] {
+  const s = 2 ** (-k / 2);
+  return [Math.max(1, Math.round(full[0] * s)), Math.max(1, Math.round(full[1] * s))];
+}
+
+/** The coarsest level: the last whose frame is still at least 8 pixels wide. */
+export function coarsestLevel(full: [number, number]): number {
+  let k = 0;
+  while (levelSize(full, k + 1)[0] >= 8) k++;
+  return k;
+}
+
+/** The finest level with at most `pixels` pixels (the coarsest when none has). */
+export function levelWithPixels(full: [number, number], pixels: number): number {
+  const top = coarsestLevel(full);
+  let k = 0;
+  while (k < top && levelSize(full, k)[0] * levelSize(full, k)[1] > pixels) k++;
+  return k;
+}
+
+/** The finest level whose estimated time (msPerPixel × pixels) is ≤ `ms`; the coarsest while unknown. */
+export function levelWithin(full: [number, number], msPerPixel: number | undefined, ms: number): number {
+  const top = coarsestLevel(full);
+  if (msPerPixel === undefined) return top;
+  for (let k = 0; k <= top; k++) {
+    const [w, h] = levelSize(full, k);
+    if (msPerPixel * w * h <= ms) return k;
+  }
+  return top;
+}
+
+/**
+ * The next level of the refinement from `level`, or −1 when it is done: one level finer, or at once
+ * the finest level within `previewMs` when that is finer still (fast GPUs); while the cost is
+ * unknown one level; it stops before a level estimated above `refineMs`, and never goes past
+ * `finalLevel` when one was recorded for this picture (a stable resolution).
+ */
+export function nextLevel(
+  full: [number, number], level: number, msPerPixel: number | undefined, finalLevel: number | undefined,
+  previewMs: number, refineMs: number,
+): number {
+  if (level <= 0) return -1;
+  const jump = Math.min(level - 1, levelWithin(full, msPerPixel, previewMs));
+  if (finalLevel !== undefined) return level > finalLevel ? Math.max(finalLevel, jump) : -1;
+  if (msPerPixel === undefined) return level - 1;
+  const [w, h] = levelSize(full, level - 1);
+  return msPerPixel * w * h <= refineMs ? jump : -1;
+}

@@ -3,7 +3,8 @@
 import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
   isPhotometryFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
-  sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, type Orbit,
+  sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel,
+  type Orbit,
 } from './logic.ts';
 import * as store from './store.ts';
 
@@ -672,50 +673,19 @@ function fullSize(): [number, number] {
   return [w, (w * Math.max(canvas.clientHeight, 1)) / cw];
 }
 function sizeAt(k: number): [number, number] {
-  const [w, h] = fullSize();
-  const s = 2 ** (-k / 2);
-  return [Math.max(1, Math.round(w * s)), Math.max(1, Math.round(h * s))];
-}
-function pixelsAt(k: number): number {
-  const [w, h] = sizeAt(k);
-  return w * h;
-}
-/** The coarsest level (smallest frame, at least 8 px wide). */
-function maxLevel(): number {
-  let k = 0;
-  while (sizeAt(k + 1)[0] >= 8) k++;
-  return k;
+  return levelSize(fullSize(), k);
 }
 /** The key of what the next frame computes (its per-pixel cost and pipelines). */
 function costKey(): string {
   const v = $<HTMLSelectElement>('view').value;
   return `${$<HTMLSelectElement>('method').value}|${v === 'difference' || v === 'split'}`;
 }
-/** Estimated GPU time (ms) of a frame at level k, or null while unknown. */
-function estimateMs(k: number): number | null {
-  const m = msPerPixel.get(costKey()) ?? anyMsPerPixel;
-  return m === undefined ? null : m * pixelsAt(k);
+/** The measured cost of the next frame's kind, else the last measured one. */
+function costPerPixel(): number | undefined {
+  return msPerPixel.get(costKey()) ?? anyMsPerPixel;
 }
-/** The finest level whose estimated time is ≤ `ms` (the coarsest while unknown). */
-function levelWithin(ms: number): number {
-  const top = maxLevel();
-  for (let k = 0; k <= top; k++) {
-    const e = estimateMs(k);
-    if (e !== null && e <= ms) return k;
-  }
-  return top;
-}
-/** The level the refinement goes to next, or −1 when it is done. */
 function refineTarget(): number {
-  if (level <= 0) return -1;
-  // where a fast GPU may jump at once: the finest level within the interactive budget
-  const jump = Math.min(level - 1, levelWithin(PREVIEW_MS));
-  const fin = finalLevel.get(costKey());
-  if (fin !== undefined) return level > fin ? Math.max(fin, jump) : -1;
-  const e = estimateMs(level - 1);
-  // unknown cost (the first frames compiled their pipelines): one step, and it is measured
-  if (e === null) return level - 1;
-  return e <= REFINE_MS ? jump : -1;
+  return nextLevel(fullSize(), level, costPerPixel(), finalLevel.get(costKey()), PREVIEW_MS, REFINE_MS);
 }
 
 function resize(): void {
@@ -753,7 +723,7 @@ function loop(): void {
   let fresh = accumulating;
   if (restart) {
     restart = false;
-    level = hooks.frames === 0 ? firstLevel() : levelWithin(PREVIEW_MS);
+    level = hooks.frames === 0 ? levelWithPixels(fullSize(), FIRST_FRAME_PIXELS) : levelWithin(fullSize(), costPerPixel(), PREVIEW_MS);
     resize();
     dirty = true;
     fresh = true;
@@ -801,14 +771,6 @@ function loop(): void {
     }
     if (app === a) showStats();
   }, () => { inFlight = false; });
-}
-
-/** The first frame's level: the coarsest with at most FIRST_FRAME_PIXELS pixels (≥ 8 px wide). */
-function firstLevel(): number {
-  const top = maxLevel();
-  let k = 0;
-  while (k < top && pixelsAt(k) > FIRST_FRAME_PIXELS) k++;
-  return k;
 }
 
 /** The colour scale of the illuminance and difference views (the renderer's own colour map). */

@@ -92,3 +92,42 @@ test('unique names', () => {
   assert.equal(uniqueName('a.ldt', new Set(['a.ldt'])), 'a (2).ldt');
   assert.equal(uniqueName('a.ldt', new Set(['a.ldt', 'a (2).ldt'])), 'a (3).ldt');
 });
+
+test('progressive resolution: level sizes, the first frame, the refinement', async () => {
+  const { levelSize, coarsestLevel, levelWithPixels, levelWithin, nextLevel } = await import('../../src/logic.ts');
+  const full: [number, number] = [480, 300];
+  assert.deepEqual(levelSize(full, 0), [480, 300]);
+  assert.deepEqual(levelSize(full, 2), [240, 150]);
+  // each level about half the pixels of the one below
+  for (let k = 0; k < 8; k++) {
+    const [a, b] = [levelSize(full, k), levelSize(full, k + 1)];
+    const r = (b[0] * b[1]) / (a[0] * a[1]);
+    assert.ok(r > 0.4 && r < 0.6, `level ${k}: ratio ${r}`);
+  }
+  const top = coarsestLevel(full);
+  assert.ok(levelSize(full, top)[0] >= 8 && levelSize(full, top + 1)[0] < 8);
+  const first = levelWithPixels(full, 800);
+  const [fw, fh] = levelSize(full, first);
+  assert.ok(fw * fh <= 800 && levelSize(full, first - 1)[0] * levelSize(full, first - 1)[1] > 800, `${fw}x${fh}`);
+  // unknown cost: the coarsest for a preview, one step at a time for the refinement
+  assert.equal(levelWithin(full, undefined, 60), top);
+  assert.equal(nextLevel(full, first, undefined, undefined, 60, 1000), first - 1);
+  // a fast GPU (1 µs per pixel): full size at once
+  assert.equal(levelWithin(full, 1e-6, 60), 0);
+  assert.equal(nextLevel(full, first, 1e-6, undefined, 60, 1000), 0);
+  // a software adapter (0.1 ms per pixel): previews ≤ 600 pixels, refinement up to ≤ 10 000 pixels
+  const slow = 0.1;
+  const p = levelWithin(full, slow, 60);
+  assert.ok(levelSize(full, p)[0] * levelSize(full, p)[1] * slow <= 60);
+  let k = p;
+  for (let n = nextLevel(full, k, slow, undefined, 60, 1000); n >= 0; n = nextLevel(full, k, slow, undefined, 60, 1000)) {
+    assert.equal(n, k - 1);
+    k = n;
+  }
+  const [w, h] = levelSize(full, k);
+  assert.ok(w * h * slow <= 1000 && levelSize(full, k - 1)[0] * levelSize(full, k - 1)[1] * slow > 1000, `stopped at ${w}x${h}`);
+  // a recorded final level holds, whatever the estimate says
+  assert.equal(nextLevel(full, 5, 1e-6, 4, 60, 1000), 4);
+  assert.equal(nextLevel(full, 4, 1e-6, 4, 60, 1000), -1);
+  assert.equal(nextLevel(full, 0, 1e-6, undefined, 60, 1000), -1);
+});
