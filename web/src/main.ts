@@ -723,7 +723,10 @@ function loop(): void {
   let fresh = accumulating;
   if (restart) {
     restart = false;
-    level = hooks.frames === 0 ? levelWithPixels(fullSize(), FIRST_FRAME_PIXELS) : levelWithin(fullSize(), costPerPixel(), PREVIEW_MS);
+    // never finer than where this kind of picture stopped refining before (a stable resolution)
+    level = hooks.frames === 0
+      ? levelWithPixels(fullSize(), FIRST_FRAME_PIXELS)
+      : Math.max(levelWithin(fullSize(), costPerPixel(), PREVIEW_MS), finalLevel.get(costKey()) ?? 0);
     resize();
     dirty = true;
     fresh = true;
@@ -735,7 +738,7 @@ function loop(): void {
       resize();
       dirty = true;
       fresh = true;
-    } else if (!finalLevel.has(costKey()) && msPerPixel.has(costKey())) {
+    } else if (!finalLevel.has(costKey()) && costPerPixel() !== undefined) {
       finalLevel.set(costKey(), level);
     }
   }
