@@ -772,6 +772,9 @@ function loop(): void {
       msPerPixel.set(key, old === undefined ? m : 0.5 * (old + m));
       anyMsPerPixel = msPerPixel.get(key);
     }
+    // the refinement of this kind of picture ends here: keep this level (before a next change
+    // restarts it, so that the same picture comes back at the same resolution)
+    if (!finalLevel.has(key) && key === costKey() && refineTarget() < 0 && costPerPixel() !== undefined) finalLevel.set(key, level);
     if (app === a) showStats();
   }, () => { inFlight = false; });
 }
