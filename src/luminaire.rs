@@ -38,6 +38,8 @@ pub struct Luminaire {
     pub area_m2: f64,
     /// Odd but usable things found while building (e.g. a point luminous area replaced by a square).
     pub warnings: Vec<String>,
+    /// `auto`'s error model, kept after first use ([`crate::shading::auto::model`]).
+    pub auto_model: std::sync::OnceLock<crate::shading::auto::Model>,
 }
 
 fn fmt_v(v: DVec3) -> String {
@@ -215,7 +217,7 @@ impl Luminaire {
                 turn.to_degrees()
             ));
         }
-        Ok(Luminaire { photometry, position, nadir, c0, c90, polygon: poly, area_m2: area, warnings })
+        Ok(Luminaire { photometry, position, nadir, c0, c90, polygon: poly, area_m2: area, warnings, auto_model: Default::default() })
     }
 
     /// A world direction in the luminaire frame: x = c0, y = c90, z = −nadir (docs/conventions.md).

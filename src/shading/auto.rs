@@ -184,8 +184,13 @@ pub fn measure_model(lum: &Luminaire) -> Model {
     model
 }
 
-/// The luminaire's model, measured on first use of its (photometry, polygon shape) and cached.
+/// The luminaire's model, measured on first use of its (photometry, polygon shape) and cached —
+/// in the luminaire (the fast path) and across luminaires of the same shape (moved copies).
 pub fn model(lum: &Luminaire) -> Model {
+    *lum.auto_model.get_or_init(|| shared_model(lum))
+}
+
+fn shared_model(lum: &Luminaire) -> Model {
     type Cache = HashMap<Vec<u64>, (Weak<Photometry>, Model)>;
     static CACHE: OnceLock<Mutex<Cache>> = OnceLock::new();
     // Key: the photometry's identity and the polygon in the luminaire frame (pose-free).
