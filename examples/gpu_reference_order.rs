@@ -2,7 +2,8 @@
 //! `reference` was not additive over luminaires. Cause: gallivm (llvmpipe) caps every loop at 65535
 //! iterations per shader invocation; the 4 × 4 Gauss loops and the axis search, summed over panels,
 //! triangles and luminaires, passed it, and later luminaires read 0. Fixed by unrolling those loops
-//! (shaders/reference.wgsl, shaders/common.wgsl); this now prints GPU/CPU ≈ 1 for every list.
+//! — now: the renderer dispatches the reference one luminaire at a time (src/gpu/mod.rs) and its
+//! axis search is unrolled (shaders/axis_search_unrolled.wgsl); this prints GPU/CPU ≈ 1 for every list.
 //! Env: FRAMES=N, EACH=1 (each luminaire alone), LISTS="4,5;0,1,2", BAND=pixels per dispatch.
 //! Before the fix: In the 24-luminaire office (`bench::run::office24` of office_glossy.json, 32×18
 //! pixels, one frame) luminaires 4 and 5 each match the CPU reference alone, but together the sum at

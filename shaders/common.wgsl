@@ -18,14 +18,6 @@ fn to_local(li: u32, d: vec3f) -> vec3f {
     return vec3f(dot(d, lums[li].c0.xyz), dot(d, lums[li].c90.xyz), -dot(d, lums[li].nadir.xyz));
 }
 
-// One halving of the bracket (lo, hi) of xc on axis row `row` (a no-op once hi − lo ≤ 1).
-fn bracket_step(b: vec2u, row: i32, xc: f32) -> vec2u {
-    let mid = (b.x + b.y) / 2u;
-    let go = b.y - b.x > 1u;
-    let up = textureLoad(profile_axes, vec2i(i32(mid), row), 0).x <= xc;
-    return vec2u(select(b.x, mid, go && up), select(b.y, mid, go && !up));
-}
-
 // Interval index (x) and fraction (y, as bits) of a value on a profile axis of n nodes (row `row`
 // of the axes texture): arithmetic when the axis is equidistant (step > 0), else binary search
 // (src/gpu/profile.rs, ProfileLayer::bracket).
@@ -41,24 +33,8 @@ fn axis_bracket(row: i32, n: u32, start: f32, step: f32, x: f32) -> vec2f {
     let a0 = textureLoad(profile_axes, vec2i(0, row), 0).x;
     let an = textureLoad(profile_axes, vec2i(i32(n - 1u), row), 0).x;
     let xc = clamp(x, a0, an);
-    // 13 halvings (⌈log₂ 8192⌉ covers every texture side the renderer accepts), unrolled: lavapipe
-    // caps every loop at 65535 iterations per invocation (gallivm's loop limit), which a search
-    // loop passes in `reference` after ~10⁴ lookups — later luminaires then read 0
-    // (examples/gpu_reference_order.rs reproduces it).
-    var b = vec2u(0u, n - 1u);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
-    b = bracket_step(b, row, xc);
+    // the bracket by binary search: axis_search.wgsl, or axis_search_unrolled.wgsl in `reference`
+    let b = axis_search(row, n, xc);
     let lo = b.x;
     let hi = b.y;
     let al = textureLoad(profile_axes, vec2i(i32(lo), row), 0).x;

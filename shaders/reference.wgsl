@@ -105,15 +105,6 @@ fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f
     return e;
 }
 
-// One row of the 4-point rule in w at edge parameter s (unrolled, see ref_sum).
-fn ref_row(li: u32, qy: Query, t: RefTri, sq2: f32, s: f32, w0: f32, w1: f32) -> f32 {
-    let d = w1 - w0;
-    return 0.1739274225687269 * ref_g(li, qy, t, sq2, s, w0 + d * 0.0694318442029737)
-        + 0.3260725774312731 * ref_g(li, qy, t, sq2, s, w0 + d * 0.3300094782075719)
-        + 0.3260725774312731 * ref_g(li, qy, t, sq2, s, w0 + d * 0.6699905217924281)
-        + 0.1739274225687269 * ref_g(li, qy, t, sq2, s, w0 + d * 0.9305681557970263);
-}
-
 // The panels' sum over the fan (method_illuminance's body; one exit).
 fn ref_sum(li: u32, qy: Query, sq2: f32) -> f32 {
     // 4-point Gauss–Legendre on [0, 1].
@@ -131,8 +122,8 @@ fn ref_sum(li: u32, qy: Query, sq2: f32) -> f32 {
     let tol = fan_tol(li);
     let m = qy.nclip;
     var e = 0.0;
-    // (No `continue`/`break` in these loops: lavapipe (Mesa 22.3) lost lanes after divergent exits
-    // of loops nested this deep — the next luminaire then read 0; examples/gpu_reference_order.rs.)
+    // (lavapipe caps each loop at 65535 iterations per invocation: the renderer dispatches the
+    // reference one luminaire at a time and the axis search is unrolled, axis_search_unrolled.wgsl.)
     for (var ti = 0u; ti < m; ti = ti + 1u) {
         let b = clip[select(ti + 1u, 0u, ti + 1u == m)];
         let t = ref_tri(qy.q, clip[ti], b);
@@ -152,14 +143,15 @@ fn ref_sum(li: u32, qy: Query, sq2: f32) -> f32 {
                     let w0 = clamp((f32(pw) - ow) / f32(nw), 0.0, 1.0);
                     let w1 = clamp((f32(pw) + 1.0 - ow) / f32(nw), 0.0, 1.0);
                     if (s1 > s0 && w1 > w0) {
-                        // the 4 × 4 product rule, unrolled: lavapipe caps every loop at 65535
-                        // iterations per invocation (gallivm's loop limit), and these inner loops
-                        // summed over panels, triangles and luminaires passed it in a 24-luminaire
-                        // room (the later luminaires then read 0; examples/gpu_reference_order.rs)
-                        let acc = gw[0] * ref_row(li, qy, t, sq2, s0 + (s1 - s0) * gx[0], w0, w1)
-                            + gw[1] * ref_row(li, qy, t, sq2, s0 + (s1 - s0) * gx[1], w0, w1)
-                            + gw[2] * ref_row(li, qy, t, sq2, s0 + (s1 - s0) * gx[2], w0, w1)
-                            + gw[3] * ref_row(li, qy, t, sq2, s0 + (s1 - s0) * gx[3], w0, w1);
+                        var acc = 0.0;
+                        for (var i = 0u; i < 4u; i = i + 1u) {
+                            let s = s0 + (s1 - s0) * gx[i];
+                            var row = 0.0;
+                            for (var j = 0u; j < 4u; j = j + 1u) {
+                                row = row + gw[j] * ref_g(li, qy, t, sq2, s, w0 + (w1 - w0) * gx[j]);
+                            }
+                            acc = acc + gw[i] * row;
+                        }
                         et = et + acc * (s1 - s0) * (w1 - w0);
                     }
                 }

@@ -187,10 +187,11 @@ fn spec_ref_main(@builtin(global_invocation_id) gid: vec3u) {
         f0 = gloss_tris[ti].v2.w;
     }
     let eye = frame.cam_pos.xyz;
-    var rng = pcg(idx ^ pcg(frame.size.w * 9781u + frame.params.z));
+    // one luminaire per dispatch (frame.lrange, src/gpu/mod.rs): its index enters the seed
+    var rng = pcg(idx ^ pcg(frame.size.w * 9781u + frame.params.z + frame.lrange.x * 7919u));
     var e = 0.0;
     var s = 0.0;
-    for (var li = 0u; li < frame.size.z; li = li + 1u) {
+    for (var li = frame.lrange.x; li < frame.lrange.y; li = li + 1u) {
         let dim = lums[li].pos.w;
         let v = method_illuminance(li, p, n, &rng);
         if (v > 0.0 && v < 3.0e38) {

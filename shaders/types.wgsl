@@ -12,6 +12,7 @@ struct Frame {
     cam_fwd: vec4f,
     size: vec4u,      // width, height, luminaire count, frame index (accumulated frames before this one)
     params: vec4u,    // triangle count, MC samples per pixel per frame, seed, first row of this dispatch
+    lrange: vec4u,    // the luminaires [x, y) this dispatch sums (the reference pipelines go one at a time)
 };
 
 struct Lum {

@@ -63,6 +63,8 @@ struct FrameU {
     cam_fwd: [f32; 4],
     size: [u32; 4],
     params: [u32; 4],
+    /// Luminaires [x, y) summed by this dispatch (types.wgsl).
+    lrange: [u32; 4],
 }
 
 #[repr(C)]
@@ -676,6 +678,7 @@ impl Renderer {
             cam_fwd: v4(fwd, 0.0),
             size: [self.width, self.height, self.n_lums, frame_index],
             params: [self.n_tris, samples, self.seed, 0],
+            lrange: [0, self.n_lums, 0, 0],
         }
     }
 
@@ -768,27 +771,39 @@ impl Renderer {
         let pipeline = &self.pipelines[&m.label()];
         // Bands of rows of about BAND_PIXELS pixels, one submission each (illum_main.wgsl).
         let band = (self.band_pixels / self.width.max(1)).max(8).div_ceil(8) * 8;
+        // The reference pipelines sum one luminaire per dispatch: lavapipe (gallivm) caps every
+        // loop at 65535 iterations per shader invocation, and the reference's quadrature loops,
+        // counted over many luminaires, passed it (later luminaires then read 0;
+        // examples/gpu_reference_order.rs).
+        let chunks: Vec<(u32, u32)> = if matches!(m, Method::Reference | Method::SpecularReference) && self.n_lums > 1 {
+            (0..self.n_lums).map(|i| (i, i + 1)).collect()
+        } else {
+            vec![(0, self.n_lums)]
+        };
         for f in 0..count {
             let mut y0 = 0;
             while y0 < self.height {
                 let rows = band.min(self.height - y0);
-                let mut fu = self.frame_uniform(done + f, samples);
-                fu.params[3] = y0;
-                self.queue.write_buffer(&self.frame_buf, 0, bytemuck::bytes_of(&fu));
-                let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("illum") });
-                {
-                    let (first, last) = (y0 == 0, y0 + rows >= self.height);
-                    let tw = self.pass_timer.as_ref().filter(|_| first || last).map(|q| wgpu::ComputePassTimestampWrites {
-                        query_set: q,
-                        beginning_of_pass_write_index: if first { Some(0) } else { None },
-                        end_of_pass_write_index: if last { Some(1) } else { None },
-                    });
-                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("illum"), timestamp_writes: tw });
-                    pass.set_pipeline(pipeline);
-                    pass.set_bind_group(0, &bg, &[]);
-                    pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
+                for (ci, &(l0, l1)) in chunks.iter().enumerate() {
+                    let mut fu = self.frame_uniform(done + f, samples);
+                    fu.params[3] = y0;
+                    fu.lrange = [l0, l1, 0, 0];
+                    self.queue.write_buffer(&self.frame_buf, 0, bytemuck::bytes_of(&fu));
+                    let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("illum") });
+                    let (first, last) = (y0 == 0 && ci == 0, y0 + rows >= self.height && ci + 1 == chunks.len());
+                    {
+                        let tw = self.pass_timer.as_ref().filter(|_| first || last).map(|q| wgpu::ComputePassTimestampWrites {
+                            query_set: q,
+                            beginning_of_pass_write_index: if first { Some(0) } else { None },
+                            end_of_pass_write_index: if last { Some(1) } else { None },
+                        });
+                        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("illum"), timestamp_writes: tw });
+                        pass.set_pipeline(pipeline);
+                        pass.set_bind_group(0, &bg, &[]);
+                        pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
+                    }
+                    self.queue.submit([enc.finish()]);
                 }
-                self.queue.submit([enc.finish()]);
                 y0 += rows;
             }
         }

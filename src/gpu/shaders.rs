@@ -4,7 +4,15 @@
 use crate::shading::Method;
 
 pub const TYPES: &str = include_str!("../../shaders/types.wgsl");
-pub const COMMON: &str = include_str!("../../shaders/common.wgsl");
+pub const COMMON_ONLY: &str = include_str!("../../shaders/common.wgsl");
+pub const AXIS_SEARCH: &str = include_str!("../../shaders/axis_search.wgsl");
+pub const AXIS_SEARCH_UNROLLED: &str = include_str!("../../shaders/axis_search_unrolled.wgsl");
+
+/// common.wgsl with the profile axes' search: the loop, or for the reference pipelines the unrolled
+/// one (axis_search_unrolled.wgsl says why).
+fn common(unrolled: bool) -> String {
+    format!("{COMMON_ONLY}\n{}", if unrolled { AXIS_SEARCH_UNROLLED } else { AXIS_SEARCH })
+}
 pub const ILLUM_MAIN: &str = include_str!("../../shaders/illum_main.wgsl");
 pub const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
 pub const DISPLAY: &str = include_str!("../../shaders/display.wgsl");
@@ -58,13 +66,13 @@ pub const GLOSS_BINDINGS: &str = "struct GlossTri { v0: vec4f, v1: vec4f, v2: ve
 
 /// The composed WGSL of the `cubature+ltc` pipeline (entry point `gloss_main`).
 pub fn compose_gloss() -> String {
-    format!("{TYPES}\n{COMMON}\n{GLOSS_BINDINGS}\n{LTC}\n{CUBATURE_LTC}")
+    format!("{TYPES}\n{}\n{GLOSS_BINDINGS}\n{LTC}\n{CUBATURE_LTC}", common(false))
 }
 
 /// The composed WGSL of the progressive `specular-reference` pipeline (entry point `spec_ref_main`):
 /// reference.wgsl gives its E.
 pub fn compose_spec_reference() -> String {
-    format!("{TYPES}\n{COMMON}\nconst METHOD_VARIANT: u32 = 0u;\n{REFERENCE}\n{GLOSS_BINDINGS}\n{LTC}\n{CUBATURE_LTC}\n{SPECULAR_REFERENCE}")
+    format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = 0u;\n{REFERENCE}\n{GLOSS_BINDINGS}\n{LTC}\n{CUBATURE_LTC}\n{SPECULAR_REFERENCE}", common(true))
 }
 
 /// Whether the method's estimate is random and accumulates over frames.
@@ -80,12 +88,13 @@ pub fn compose(m: Method) -> Result<String, String> {
         // `method_illuminance` renamed (variant 1 = cubature-adaptive's one level).
         let ren = |src: &str, to: &str| src.replace("fn method_illuminance(", &format!("fn {to}("));
         return Ok(format!(
-            "{TYPES}\n{COMMON}\nconst METHOD_VARIANT: u32 = {variant}u;\n{}\n{}\n{src}\n{ILLUM_MAIN}",
+            "{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{}\n{}\n{src}\n{ILLUM_MAIN}",
+            common(false),
             ren(POINT, "point_illuminance"),
             ren(CUBATURE_ADAPTIVE, "adaptive_illuminance")
         ));
     }
-    Ok(format!("{TYPES}\n{COMMON}\nconst METHOD_VARIANT: u32 = {variant}u;\n{src}\n{ILLUM_MAIN}"))
+    Ok(format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{src}\n{ILLUM_MAIN}", common(m == Method::Reference)))
 }
 
 /// The composed G-buffer module (entry point `gbuffer_main`).
