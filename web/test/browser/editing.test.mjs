@@ -406,11 +406,13 @@ test('a glossy floor with cubature+ltc shows the luminaires\' reflections (LTC t
   await setInput(page, 'spec-floor', 0);
   await settle(page);
   const again = await canvasPixels(page);
-  assert.equal(await size(), matteSize, 'the matte pictures were drawn at different sizes');
+  // (the screenshots are at CSS size; the internal resolution may differ between the two matte pictures
+  // — progressive resolution adapts to the measured GPU time — so only the highlight is compared)
+  const againSize = await size();
   // the highlight is gone (the whole picture was seen to differ by about 1 luma in this test's flow, though
   // the same steps in a bare page give identical pictures: not asserted, see the branch's report)
   const back = box(again, best.css, 2) - box(matte, best.css, 2);
-  console.log(`back to matte: at the highlight ${back.toFixed(1)} luma from the first matte picture; whole picture mean abs diff ${meanAbsDiff(matte, again).toFixed(2)}`);
+  console.log(`back to matte: at the highlight ${back.toFixed(1)} luma from the first matte picture (internal sizes ${matteSize}, ${againSize}); whole picture mean abs diff ${meanAbsDiff(matte, again).toFixed(2)}`);
   assert.ok(Math.abs(back) < 5, `the highlight stayed: ${back.toFixed(1)} luma`);
   // a desk gloss lands on the desk box; specular-reference accumulates without errors
   await setInput(page, 'rough-desk', 0.3);
