@@ -2,7 +2,7 @@
 // `npm test` builds the app (web/build.sh) first; the harness serves it with web/serve.sh.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, readData, polylightBin, ROOT } from './harness.mjs';
+import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, readData, polylightBin, ROOT, box, toCss, seen } from './harness.mjs';
 import { execFileSync } from 'node:child_process';
 import { join, basename } from 'node:path';
 
@@ -29,29 +29,13 @@ function shadeSum(scene, point, normal, method) {
   }, 0);
 }
 
-/** Device pixel → CSS pixel of the canvas (the screenshot is in CSS pixels). */
-async function toCss(page, p) {
-  return page.evaluate(([x, y]) => {
-    const c = document.getElementById('viewport');
-    return [(x * c.clientWidth) / c.width, (y * c.clientHeight) / c.height];
-  }, p);
-}
 
-/** Where world point w is seen, in CSS pixels of the canvas. */
-async function seen(page, w) {
-  const p = await page.evaluate((w) => window.polylight.app().project(w[0], w[1], w[2]), w);
-  assert.ok(p, `world point ${w} is not in view`);
-  return toCss(page, [p[0], p[1]]);
-}
 
 async function planView(page) {
   await page.check('#plan');
   await settle(page);
 }
 
-function box(img, [x, y], r = 3) {
-  return meanLuma(img, x - r, y - r, x + r + 1, y + r + 1);
-}
 
 const libCount = (page) => page.locator('[data-luminaire]').count();
 const lumCount = (page) => page.evaluate(() => window.polylight.app().luminaireCount());

@@ -4,7 +4,7 @@
 // scene JSON exported by the wasm, the pixels, or the downloaded file.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, polylightBin, ROOT } from './harness.mjs';
+import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, polylightBin, ROOT, box, toCss, seen } from './harness.mjs';
 import { execFileSync } from 'node:child_process';
 import { readFileSync, mkdtempSync } from 'node:fs';
 import { join, basename } from 'node:path';
@@ -16,20 +16,7 @@ after(async () => { await env?.close(); });
 
 const sceneOf = async (page) => JSON.parse(await page.evaluate(() => window.polylight.app().sceneJson()));
 
-/** Device pixel → CSS pixel of the canvas (the screenshot and the mouse are in CSS pixels). */
-async function toCss(page, p) {
-  return page.evaluate(([x, y]) => {
-    const c = document.getElementById('viewport');
-    return [(x * c.clientWidth) / c.width, (y * c.clientHeight) / c.height];
-  }, p);
-}
 
-/** Where world point w is seen, in CSS pixels of the canvas. */
-async function seen(page, w) {
-  const p = await page.evaluate((w) => window.polylight.app().project(w[0], w[1], w[2]), w);
-  assert.ok(p, `world point ${w} is not in view`);
-  return toCss(page, [p[0], p[1]]);
-}
 
 /** The surface under CSS pixel (x, y) of the canvas (App.pick). */
 async function pickCss(page, [x, y]) {
@@ -40,9 +27,6 @@ async function pickCss(page, [x, y]) {
   return s ? JSON.parse(s) : null;
 }
 
-function box(img, [x, y], r = 3) {
-  return meanLuma(img, x - r, y - r, x + r + 1, y + r + 1);
-}
 
 /** Sets a number input (inside a possibly closed <details>) and commits it as the user would. */
 async function setInput(page, id, value) {

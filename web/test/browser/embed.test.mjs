@@ -7,7 +7,7 @@ import { readFileSync, statSync } from 'node:fs';
 import { gzipSync } from 'node:zlib';
 import { execFileSync } from 'node:child_process';
 import { join } from 'node:path';
-import { start, decodePng, meanLuma, meanAbsDiff, ROOT } from './harness.mjs';
+import { start, decodePng, meanLuma, meanAbsDiff, ROOT, box } from './harness.mjs';
 
 let env;
 before(async () => { env = await start(); });
@@ -56,9 +56,6 @@ async function shot(page, sel) {
   return decodePng(await page.locator(sel).screenshot({ animations: 'disabled' }));
 }
 
-function box(img, [x, y], r = 3) {
-  return meanLuma(img, x - r, y - r, x + r + 1, y + r + 1);
-}
 
 /**
  * The lit-room check: the floor straight under a luminaire is brighter than the floor corners that

@@ -9,6 +9,7 @@ import { existsSync, readFileSync } from 'node:fs';
 import { inflateSync } from 'node:zlib';
 import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import assert from 'node:assert/strict';
 
 export const WEB = join(dirname(fileURLToPath(import.meta.url)), '..', '..');
 export const ROOT = join(WEB, '..');
@@ -203,4 +204,24 @@ export function polylightBin() {
 
 export function readData(name) {
   return readFileSync(join(ROOT, 'tests', 'data', name));
+}
+
+/** Mean luminance of the (2r + 1)² box of pixels around (x, y). */
+export function box(img, [x, y], r = 3) {
+  return meanLuma(img, x - r, y - r, x + r + 1, y + r + 1);
+}
+
+/** Device pixel → CSS pixel of the app's canvas (the screenshot and the mouse are in CSS pixels). */
+export async function toCss(page, p) {
+  return page.evaluate(([x, y]) => {
+    const c = document.getElementById('viewport');
+    return [(x * c.clientWidth) / c.width, (y * c.clientHeight) / c.height];
+  }, p);
+}
+
+/** Where world point w is seen, in CSS pixels of the app's canvas. */
+export async function seen(page, w) {
+  const p = await page.evaluate((w) => window.polylight.app().project(w[0], w[1], w[2]), w);
+  assert.ok(p, `world point ${w} is not in view`);
+  return toCss(page, [p[0], p[1]]);
 }
