@@ -8,38 +8,7 @@ use polylight::scene::Scene;
 use polylight::shading::{self, Query};
 use std::time::Instant;
 
-fn gauss4(q: &Query) -> f64 {
-    let l = q.lum;
-    // second moments of the polygon about its centroid, in the c0/c90 frame
-    let c = l.centroid();
-    let poly = &l.polygon;
-    let (mut ixx, mut iyy, mut ixy, mut a) = (0.0, 0.0, 0.0, 0.0);
-    let m = poly.len();
-    for i in 0..m {
-        let p0 = poly[i] - c;
-        let p1 = poly[(i + 1) % m] - c;
-        let (x0, y0, x1, y1) = (p0.dot(l.c0), p0.dot(l.c90), p1.dot(l.c0), p1.dot(l.c90));
-        let cr = x0 * y1 - x1 * y0;
-        a += cr / 2.0;
-        ixx += cr * (x0 * x0 + x0 * x1 + x1 * x1) / 12.0;
-        iyy += cr * (y0 * y0 + y0 * y1 + y1 * y1) / 12.0;
-        ixy += cr * (x0 * y1 + 2.0 * x0 * y0 + 2.0 * x1 * y1 + x1 * y0) / 24.0;
-    }
-    let (ixx, iyy, ixy) = (ixx / a, iyy / a, ixy / a);
-    // principal axes
-    let th = 0.5 * (2.0 * ixy).atan2(ixx - iyy);
-    let (s, co) = th.sin_cos();
-    let e1 = l.c0 * co + l.c90 * s;
-    let e2 = -l.c0 * s + l.c90 * co;
-    let l1 = ixx * co * co + 2.0 * ixy * s * co + iyy * s * s;
-    let l2 = ixx * s * s - 2.0 * ixy * s * co + iyy * co * co;
-    let (al, be) = (l1.max(0.0).sqrt(), l2.max(0.0).sqrt());
-    let mut e = 0.0;
-    for (sx, sy) in [(1.0, 1.0), (1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)] {
-        e += q.point_light(c + e1 * (sx * al) + e2 * (sy * be), 0.25);
-    }
-    e
-}
+use polylight::shading::auto::gauss4;
 
 fn main() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));

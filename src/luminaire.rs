@@ -38,6 +38,9 @@ pub struct Luminaire {
     pub area_m2: f64,
     /// Odd but usable things found while building (e.g. a point luminous area replaced by a square).
     pub warnings: Vec<String>,
+    /// The photometry's largest intensity towards the lower / upper hemisphere
+    /// ([`Photometry::max_cd_down_up`], taken once here: `auto`'s bound reads it per pixel).
+    pub max_cd_down_up: (f64, f64),
     /// `auto`'s error model, kept after first use ([`crate::shading::auto::model`]).
     pub auto_model: std::sync::OnceLock<crate::shading::auto::Model>,
 }
@@ -217,7 +220,8 @@ impl Luminaire {
                 turn.to_degrees()
             ));
         }
-        Ok(Luminaire { photometry, position, nadir, c0, c90, polygon: poly, area_m2: area, warnings, auto_model: Default::default() })
+        let max_cd_down_up = photometry.max_cd_down_up();
+        Ok(Luminaire { photometry, position, nadir, c0, c90, polygon: poly, area_m2: area, warnings, max_cd_down_up, auto_model: Default::default() })
     }
 
     /// A world direction in the luminaire frame: x = c0, y = c90, z = −nadir (docs/conventions.md).

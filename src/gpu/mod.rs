@@ -496,8 +496,8 @@ impl Renderer {
                 pos: v4(l.position, *d as f32),
                 nadir: v4(l.nadir, l.area_m2 as f32),
                 // w: the largest intensity towards the lower / upper hemisphere (auto's bound)
-                c0: v4(l.c0, l.photometry.max_cd_down_up().0 as f32),
-                c90: v4(l.c90, l.photometry.max_cd_down_up().1 as f32),
+                c0: v4(l.c0, l.max_cd_down_up.0 as f32),
+                c90: v4(l.c90, l.max_cd_down_up.1 as f32),
                 grid: [g.c_start, g.c_step, g.g_start, g.g_step],
                 info: [*layer, g.nc, g.ng, l.polygon.len() as u32],
                 extra: [g.g_end, l.photometry.max_cd() as f32, l.diameter() as f32, is_rectangle(&l.polygon) as u32 as f32],
@@ -929,27 +929,26 @@ impl Renderer {
 
     /// Illuminance (lux) per pixel, row-major from the top row; 0 where no surface is seen.
     pub async fn read_illuminance(&self) -> Result<Vec<f32>, String> {
+        self.read_mean(&self.accum, self.frames).await
+    }
+
+    /// A per-pixel accumulator divided by its frame count (0 with no frames), row-major from the top.
+    async fn read_mean(&self, buf: &wgpu::Buffer, frames: u32) -> Result<Vec<f32>, String> {
         let n = (self.width * self.height) as u64;
-        let b = self.read_buffer(&self.accum, n * 4).await?;
-        let inv = if self.frames > 0 { 1.0 / self.frames as f32 } else { 0.0 };
+        let b = self.read_buffer(buf, n * 4).await?;
+        let inv = if frames > 0 { 1.0 / frames as f32 } else { 0.0 };
         Ok(bytemuck::cast_slice::<u8, f32>(&b).iter().map(|v| v * inv).collect())
     }
 
     /// Specular luminance (cd/m²) per pixel of `cubature+ltc` (0 for the other methods), row-major from
     /// the top row; the shaded view shows ρE/π + this.
     pub async fn read_specular(&self) -> Result<Vec<f32>, String> {
-        let n = (self.width * self.height) as u64;
-        let b = self.read_buffer(&self.spec_accum, n * 4).await?;
-        let inv = if self.frames > 0 { 1.0 / self.frames as f32 } else { 0.0 };
-        Ok(bytemuck::cast_slice::<u8, f32>(&b).iter().map(|v| v * inv).collect())
+        self.read_mean(&self.spec_accum, self.frames).await
     }
 
     /// Reference illuminance (lux) per pixel, as accumulated by [`Renderer::accumulate_reference`].
     pub async fn read_reference(&self) -> Result<Vec<f32>, String> {
-        let n = (self.width * self.height) as u64;
-        let b = self.read_buffer(&self.ref_accum, n * 4).await?;
-        let inv = if self.ref_frames > 0 { 1.0 / self.ref_frames as f32 } else { 0.0 };
-        Ok(bytemuck::cast_slice::<u8, f32>(&b).iter().map(|v| v * inv).collect())
+        self.read_mean(&self.ref_accum, self.ref_frames).await
     }
 
     /// Runs `f` (e.g. an accumulate, which brings the G-buffer up to date), then reads the G-buffer.

@@ -132,7 +132,7 @@ pub fn measure_model(lum: &Luminaire) -> Model {
     let ks = k_grid();
     let s = lum.diameter();
     let c = lum.centroid();
-    let (down, up) = lum.photometry.max_cd_down_up();
+    let (down, up) = lum.max_cd_down_up;
     let mut model = Model { k: [[[[f64::INFINITY; 4]; 2]; 3]; 2] };
     for (side, sign) in [(0usize, 1.0f64), (1, -1.0)] {
         if !([down, up][side] > 0.0) {
@@ -268,7 +268,7 @@ pub fn eval(q: &Query) -> f64 {
 /// plane: every ray from the planar polygon to p leaves on that side (γ < 90° on the nadir side).
 /// So a downlight bounds the ceiling above it by 0 at any distance.
 pub fn bound(lum: &Luminaire, dimming: f64, p: DVec3) -> f64 {
-    let (down, up) = lum.photometry.max_cd_down_up();
+    let (down, up) = lum.max_cd_down_up;
     let h = (p - lum.position).dot(lum.nadir);
     let imax = if h > 0.0 { down } else if h < 0.0 { up } else { down.max(up) };
     if !(imax > 0.0) {
@@ -301,6 +301,7 @@ pub fn illuminance_scene_tol(lums: &[(&Luminaire, f64)], point: DVec3, normal: D
     if !point.is_finite() || !normal.is_finite() || !(normal.length() > 0.0) {
         return (0.0, st);
     }
+    let n = normal.normalize();
     // pass 1: point estimates, culling by the bound against the running sum
     let mut pre: Vec<Option<f64>> = Vec::with_capacity(lums.len());
     let mut sum = 0.0;
@@ -309,9 +310,8 @@ pub fn illuminance_scene_tol(lums: &[(&Luminaire, f64)], point: DVec3, normal: D
             pre.push(None);
             continue;
         }
-        let (p, _) = super::guard_point(lum, point, normal.normalize());
-        let q = PointQuery { lum, p, n: normal.normalize() };
-        let e = dim * super::sanitize(q.point());
+        let (p, _) = super::guard_point(lum, point, n);
+        let e = dim * super::sanitize(super::point_light_at(lum, p, n, lum.position, 1.0));
         sum += e;
         pre.push(Some(e));
     }
@@ -347,28 +347,4 @@ pub fn illuminance_scene_tol(lums: &[(&Luminaire, f64)], point: DVec3, normal: D
         }
     }
     (e, st)
-}
-
-/// The pre-pass's point light: the guarded point and normal only (no horizon clipping), so that it
-/// costs one lookup; equal to [`point::eval`] of the full query.
-struct PointQuery<'a> {
-    lum: &'a Luminaire,
-    p: DVec3,
-    n: DVec3,
-}
-
-impl PointQuery<'_> {
-    fn point(&self) -> f64 {
-        let v = self.lum.position - self.p;
-        let r2 = v.length_squared();
-        if !(r2 > 0.0) {
-            return 0.0;
-        }
-        let r = r2.sqrt();
-        let cos_in = self.n.dot(v) / r;
-        if cos_in <= 0.0 {
-            return 0.0;
-        }
-        self.lum.intensity_towards(-v / r) * cos_in / r2
-    }
 }

@@ -261,18 +261,24 @@ impl<'a> Query<'a> {
     /// Illuminance (lx) of a point light at `x` on the polygon with intensity `scale`·I(ω):
     /// scale·I(ω)·max(0, n·(x − p))/r / r², ω = (p − x)/r.
     pub fn point_light(&self, x: DVec3, scale: f64) -> f64 {
-        let v = x - self.p;
-        let r2 = v.length_squared();
-        if !(r2 > 0.0) {
-            return 0.0;
-        }
-        let r = r2.sqrt();
-        let cos_in = self.n.dot(v) / r;
-        if cos_in <= 0.0 {
-            return 0.0;
-        }
-        scale * self.lum.intensity_towards(-v / r) * cos_in / r2
+        point_light_at(self.lum, self.p, self.n, x, scale)
     }
+}
+
+/// [`Query::point_light`] for a guarded point p and unit normal n without a full query (no horizon
+/// clipping; `auto`'s one-lookup pre-pass): scale·I(ω)·max(0, n·(x − p))/r / r², ω = (p − x)/r.
+pub fn point_light_at(lum: &Luminaire, p: DVec3, n: DVec3, x: DVec3, scale: f64) -> f64 {
+    let v = x - p;
+    let r2 = v.length_squared();
+    if !(r2 > 0.0) {
+        return 0.0;
+    }
+    let r = r2.sqrt();
+    let cos_in = n.dot(v) / r;
+    if cos_in <= 0.0 {
+        return 0.0;
+    }
+    scale * lum.intensity_towards(-v / r) * cos_in / r2
 }
 
 /// A value that is finite and ≥ 0 (NaN, ±Inf and negatives read as 0); the last line of every method.
