@@ -18,7 +18,10 @@ fn main() {
     let mut r = Renderer::new(device, queue, wgpu::TextureFormat::Rgba8Unorm);
     r.resize(w, h).unwrap();
     r.set_scene(&sc).unwrap();
-    let methods = [Method::Point, Method::Auto, Method::Cubature, Method::CubatureAdaptive { levels: 1 }];
+    let mut methods = vec![Method::Point, Method::parse("auto").unwrap(), Method::Cubature, Method::CubatureAdaptive { levels: 1 }];
+    if let Ok(extra) = std::env::var("METHODS") {
+        methods = extra.split(',').map(|m| Method::parse(m).unwrap()).collect();
+    }
     let mut truth = None;
     r.set_method(Method::CubatureAdaptive { levels: 2 });
     r.accumulate(1).unwrap();

@@ -10,15 +10,22 @@
 // The model per luminaire (Lum.auto_k[(side·3 + bin)·2 + tier], τ = 1, 3, 10, 30 %) is measured on the CPU
 // (shading::auto::measure_model). Composition (src/gpu/shaders.rs): point.wgsl and
 // cubature_adaptive.wgsl come before this file with their `method_illuminance` renamed to
-// point_illuminance / adaptive_illuminance, METHOD_VARIANT = 1 (one level).
+// point_illuminance / adaptive_illuminance, METHOD_VARIANT = 1 (one level); no illum_main.
+//
+// Execution: three passes per band of rows and group of ≤ 32 luminaires (src/gpu/mod.rs,
+// `Renderer::dispatch_auto`), not one kernel with a branch per tier. `auto_classify` (per pixel)
+// runs the pre-pass, adds the point-tier luminaires' e_i to the accumulator and appends the pixel,
+// with a bit mask of its luminaires per tier, to the gauss4 list and the near-field list;
+// `auto_args` turns the lists' lengths into indirect dispatch sizes; `auto_gauss` and `auto_near`
+// (one invocation per listed pixel, so one writer per pixel per pass) evaluate only the listed
+// luminaires. Why: a SIMD software rasteriser (lavapipe's gallivm, SwiftShader) executes both sides
+// of every branch under a lane mask, so in one kernel every pixel paid for gauss4 and the adaptive
+// cubature even where no luminaire needed them — measured on lavapipe, office-24 at 256×144 with
+// every tier forced to point: 751 ms against `point`'s 74 ms, 186 ms with the gauss4 and
+// cubature-adaptive code removed (examples/auto_speed.rs). On a GPU the lists also keep the warps
+// of the expensive tiers full.
 const AUTO_CULL: f32 = 2e-4;
-const AUTO_TOL: f32 = 0.01;
-
-// Pre-pass results of this pixel: the allowance tol·E/√n, and the running sum of the second pass
-// (which recomputes each e_i, with the same culling decisions, rather than keeping them: lavapipe
-// lowers a dynamically indexed private array to if-ladders, which cost more than the lookup).
-var<private> auto_allow: f32;
-var<private> auto_run: f32;
+// AUTO_TOL: the tolerance (0.01 for `auto`, T/100 for `auto:T`), a constant of the composition.
 
 // The bound dimming·I_max/(|p − c| − s)² with I_max towards p's side of the light plane
 // (shading::auto::bound); 3e38 closer than the diameter.
@@ -55,20 +62,6 @@ fn auto_point(li: u32, p: vec3f, n: vec3f, sum: f32) -> f32 {
         return e;
     }
     return 0.0;
-}
-
-fn auto_prepass(p: vec3f, n: vec3f) {
-    var sum = 0.0;
-    var lit = 0.0;
-    for (var i = 0u; i < frame.size.z; i = i + 1u) {
-        let e = auto_point(i, p, n, sum);
-        if (e > 0.0) {
-            sum = sum + e;
-            lit = lit + 1.0;
-        }
-    }
-    auto_allow = AUTO_TOL * sum / sqrt(max(lit, 1.0));
-    auto_run = 0.0;
 }
 
 // gauss4 (shading::auto::gauss4).
@@ -124,31 +117,164 @@ fn auto_tier(li: u32, p: vec3f, a: f32) -> u32 {
     return 2u;
 }
 
-fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f32 {
-    if (li == 0u) {
-        auto_prepass(p, n);
+// The work lists of one band and luminaire group: n1, n2 the lengths of the gauss4 and near-field
+// lists; items[0, cap) the gauss4 list, items[cap, 2·cap) the near-field list (cap = half the array),
+// each item (pixel index, bit mask of the group's luminaires in that tier).
+struct AutoWork {
+    n1: atomic<u32>,
+    n2: atomic<u32>,
+    pad0: u32,
+    pad1: u32,
+    items: array<vec2u>,
+};
+@group(0) @binding(7) var<storage, read_write> auto_work: AutoWork;
+// Indirect dispatch sizes: [0..3) the gauss4 pass, [4..7) the near-field pass.
+@group(0) @binding(8) var<storage, read_write> auto_args: array<u32, 8>;
+
+const AUTO_GROUP: u32 = 32u;
+// The pre-pass values e_i of the group's luminaires (−1: culled), per invocation of the 8×8
+// workgroup (workgroup memory: a dynamically indexed private array becomes an if-ladder on lavapipe).
+var<workgroup> auto_e: array<f32, 2048>;
+
+@compute @workgroup_size(8, 8)
+fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_index) lix: u32) {
+    let w = frame.size.x;
+    let y = gid.y + frame.params.w;
+    if (gid.x >= w || y >= frame.size.y) {
+        return;
     }
-    let dim = lums[li].pos.w;
-    if (!(dim > 0.0)) {
-        return 0.0;
+    let idx = y * w + gid.x;
+    let gp = gbuf_pos[idx];
+    if (gp.w < 0.0) {
+        return;
     }
-    // e_i again, culled exactly as in the pre-pass (same running sum)
-    let ei = auto_point(li, p, n, auto_run);
-    if (ei < 0.0) {
-        return 0.0;
+    let p = gp.xyz;
+    let n = gbuf_nrm[idx].xyz;
+    let l0 = frame.lrange.x;
+    let l1 = min(frame.lrange.y, l0 + AUTO_GROUP);
+    // the pre-pass over every luminaire (the allowance needs the whole E), culling against the
+    // running sum; the group's e_i kept
+    var sum = 0.0;
+    var lit = 0.0;
+    for (var i = 0u; i < frame.size.z; i = i + 1u) {
+        let e = auto_point(i, p, n, sum);
+        if (i >= l0 && i < l1) {
+            auto_e[lix * AUTO_GROUP + (i - l0)] = e;
+        }
+        if (e > 0.0) {
+            sum = sum + e;
+            lit = lit + 1.0;
+        }
     }
-    auto_run = auto_run + ei;
-    var tier = 0u;
-    if (ei > 0.0) {
-        tier = auto_tier(li, p, auto_allow / ei);
-    } else if (auto_bound(li, p, dim) > auto_allow) {
-        tier = 2u;
+    let allow = AUTO_TOL * sum / sqrt(max(lit, 1.0));
+    var acc = 0.0;
+    var m1 = 0u;
+    var m2 = 0u;
+    for (var i = l0; i < l1; i = i + 1u) {
+        let ei = auto_e[lix * AUTO_GROUP + (i - l0)];
+        let dim = lums[i].pos.w;
+        if (ei < 0.0 || !(dim > 0.0)) {
+            continue;
+        }
+        var tier = 0u;
+        if (ei > 0.0) {
+            tier = auto_tier(i, p, allow / ei);
+        } else if (auto_bound(i, p, dim) > allow) {
+            tier = 2u;
+        }
+        let bit = 1u << (i - l0);
+        if (tier == 0u) {
+            // (ei includes the dimming; shading::sanitize as in illum_main)
+            if (ei > 0.0 && ei < 3.0e38) {
+                acc = acc + ei;
+            }
+        } else if (tier == 1u) {
+            m1 = m1 | bit;
+        } else {
+            m2 = m2 | bit;
+        }
     }
-    if (tier == 0u) {
-        return ei / dim;
+    accum[idx] = accum[idx] + acc;
+    let cap = arrayLength(&auto_work.items) / 2u;
+    if (m1 != 0u) {
+        let k = atomicAdd(&auto_work.n1, 1u);
+        if (k < cap) {
+            auto_work.items[k] = vec2u(idx, m1);
+        }
     }
+    if (m2 != 0u) {
+        let k = atomicAdd(&auto_work.n2, 1u);
+        if (k < cap) {
+            auto_work.items[cap + k] = vec2u(idx, m2);
+        }
+    }
+}
+
+// The lists' lengths as workgroup counts of the two list passes (64 items a workgroup).
+@compute @workgroup_size(1)
+fn auto_dispatch_args() {
+    let cap = arrayLength(&auto_work.items) / 2u;
+    auto_args[0] = (min(atomicLoad(&auto_work.n1), cap) + 63u) / 64u;
+    auto_args[1] = 1u;
+    auto_args[2] = 1u;
+    auto_args[4] = (min(atomicLoad(&auto_work.n2), cap) + 63u) / 64u;
+    auto_args[5] = 1u;
+    auto_args[6] = 1u;
+}
+
+// Item k of a list (tier 1 gauss4, 2 near field): (pixel index, luminaire mask); mask 0 past its end.
+fn auto_item(k: u32, tier: u32) -> vec2u {
+    let cap = arrayLength(&auto_work.items) / 2u;
     if (tier == 1u) {
-        return auto_gauss4(li, p, n);
+        if (k < min(atomicLoad(&auto_work.n1), cap)) {
+            return auto_work.items[k];
+        }
+    } else if (k < min(atomicLoad(&auto_work.n2), cap)) {
+        return auto_work.items[cap + k];
     }
-    return adaptive_illuminance(li, p, n, rng);
+    return vec2u(0u, 0u);
+}
+
+// The listed pixel's gauss4 luminaires, dimmed and sanitised, added to its accumulator (each entry
+// point holds only its own tier's code: see the execution note above).
+@compute @workgroup_size(64)
+fn auto_gauss(@builtin(global_invocation_id) gid: vec3u) {
+    let it = auto_item(gid.x, 1u);
+    let p = gbuf_pos[it.x].xyz;
+    let n = gbuf_nrm[it.x].xyz;
+    var m = it.y;
+    var acc = 0.0;
+    while (m != 0u) {
+        let li = frame.lrange.x + firstTrailingBit(m);
+        m = m & (m - 1u);
+        let v = auto_gauss4(li, p, n);
+        if (v > 0.0 && v < 3.0e38) {
+            acc = acc + v * lums[li].pos.w;
+        }
+    }
+    if (it.y != 0u) {
+        accum[it.x] = accum[it.x] + acc;
+    }
+}
+
+// The listed pixel's near-field luminaires (cubature-adaptive, one level), as auto_gauss.
+@compute @workgroup_size(64)
+fn auto_near(@builtin(global_invocation_id) gid: vec3u) {
+    let it = auto_item(gid.x, 2u);
+    let p = gbuf_pos[it.x].xyz;
+    let n = gbuf_nrm[it.x].xyz;
+    var rng = pcg(it.x ^ pcg(frame.size.w * 9781u + frame.params.z));
+    var m = it.y;
+    var acc = 0.0;
+    while (m != 0u) {
+        let li = frame.lrange.x + firstTrailingBit(m);
+        m = m & (m - 1u);
+        let v = adaptive_illuminance(li, p, n, &rng);
+        if (v > 0.0 && v < 3.0e38) {
+            acc = acc + v * lums[li].pos.w;
+        }
+    }
+    if (it.y != 0u) {
+        accum[it.x] = accum[it.x] + acc;
+    }
 }

@@ -14,14 +14,23 @@ use std::sync::Arc;
 const TOL: f64 = 5e-3;
 
 fn near_scene() -> Scene {
+    near_scene_with(6, false)
+}
+
+/// The near scene with `far` luminaires in the far row (listed before the two near ones when
+/// `far_first`).
+fn near_scene_with(far: usize, far_first: bool) -> Scene {
     let a = Arc::new(asymmetric(900.0, 0.6, 0.3));
     let b = Arc::new(lambertian(400.0, 0.3, 0.3));
     let mut lums = Vec::new();
     // one just above the desk, one on the ceiling, and a row far down the room (culled or point)
     lums.push(r#"{"photometry":"a","position":[2.1,1.4,0.79],"nadir":[0,0,-1],"c0":[1,0,0]}"#.to_string());
     lums.push(r#"{"photometry":"b","position":[1.0,2.2,2.7],"nadir":[0,0,-1],"c0":[0,1,0],"dimming":0.7}"#.to_string());
-    for i in 0..6 {
-        lums.push(format!(r#"{{"photometry":"b","position":[{},0.5,2.7],"nadir":[0,0,-1],"c0":[1,0,0],"dimming":0.01}}"#, 8.0 + 3.0 * i as f64));
+    for i in 0..far {
+        lums.push(format!(r#"{{"photometry":"b","position":[{},{},2.7],"nadir":[0,0,-1],"c0":[1,0,0],"dimming":0.01}}"#, 8.0 + 3.0 * (i % 7) as f64, 0.5 + 0.3 * (i / 7) as f64));
+    }
+    if far_first {
+        lums.rotate_left(2);
     }
     scene(
         &format!(
@@ -37,8 +46,16 @@ fn near_scene() -> Scene {
 }
 
 fn check(m: Method, cpu: &dyn Fn(&Scene, glam::DVec3, glam::DVec3) -> f64) -> (f64, usize, usize, f64) {
-    let s = near_scene();
+    check_in(&near_scene(), None, m, cpu)
+}
+
+/// [`check`] in scene `s`, in bands of `band` pixels when given.
+fn check_in(s: &Scene, band: Option<u32>, m: Method, cpu: &dyn Fn(&Scene, glam::DVec3, glam::DVec3) -> f64) -> (f64, usize, usize, f64) {
+    let s = s.clone();
     let mut r = renderer();
+    if let Some(b) = band {
+        r.set_band_pixels(b);
+    }
     r.resize(96, 72).unwrap();
     r.set_scene(&s).unwrap();
     r.set_method(m);
@@ -92,7 +109,7 @@ fn auto_matches_cpu_and_culls() {
         let lums: Vec<(&polylight::luminaire::Luminaire, f64)> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
         auto::illuminance_scene(&lums, p, n).0
     };
-    let (worst, n, flips, _) = check(Method::Auto, &cpu);
+    let (worst, n, flips, _) = check(Method::parse("auto").unwrap(), &cpu);
     assert!(n > 2000, "only {n} pixels");
     assert!(flips * 200 <= n && worst <= 0.03, "auto: {flips} of {n} pixels over {TOL}, worst {worst}");
     // the near-field and the point method are both chosen in this scene, and far luminaires are culled at the desk
@@ -124,5 +141,26 @@ fn auto_matches_cpu_and_culls() {
                 }
             }
         }
+    }
+}
+
+/// The GPU runs `auto` in passes per band of rows and group of ≤ 32 luminaires (shaders/auto.wgsl):
+/// with 41 luminaires (two groups, the budget over all of them; the near ones in the second) in bands of 16 rows, and at a looser
+/// tolerance (`auto:10`), it still matches the CPU's scene budget.
+#[test]
+fn auto_in_luminaire_groups_and_bands_matches_cpu() {
+    // the desk and ceiling luminaires last: in the second group
+    let s = near_scene_with(39, true);
+    assert_eq!(s.luminaires.len(), 41);
+    for name in ["auto", "auto:10"] {
+        let m = Method::parse(name).unwrap();
+        let Method::Auto { tol_permille } = m else { panic!("{name}") };
+        let cpu = move |s: &Scene, p, n| {
+            let lums: Vec<_> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+            auto::illuminance_scene_tol(&lums, p, n, tol_permille as f64 * 1e-3).0
+        };
+        let (worst, n, flips, _) = check_in(&s, Some(96 * 16), m, &cpu);
+        assert!(n > 2000, "only {n} pixels");
+        assert!(flips * 200 <= n && worst <= 0.03, "{name}: {flips} of {n} pixels over {TOL}, worst {worst}");
     }
 }

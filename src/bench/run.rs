@@ -121,11 +121,14 @@ fn git_commit(root: &Path) -> String {
     }
 }
 
-/// The methods of the bench: every method of [`Method::all`], `cubature-adaptive:0` and `:2`.
+/// The methods of the bench: every method of [`Method::all`], `cubature-adaptive:0` and `:2`, and
+/// `auto:10` (a 10 % budget: the issue-6 goal compares `auto` with cubature's error, which is far
+/// above the default 1 %).
 pub fn bench_methods() -> Vec<Method> {
     let mut v = Method::all();
     v.push(Method::CubatureAdaptive { levels: 0 });
     v.push(Method::CubatureAdaptive { levels: 2 });
+    v.push(Method::Auto { tol_permille: 100 });
     v
 }
 
@@ -200,7 +203,7 @@ impl Ctx {
 /// Evaluates `m` at every point (sum over the luminaires with their dimming), timing it: repeated
 /// until ≥ `min_s` seconds; returns (values, seconds per pass).
 fn timed_eval(m: Method, lums: &[(&Luminaire, f64)], pts: &[(DVec3, DVec3)], min_s: f64) -> (Vec<f64>, f64) {
-    if m == Method::Auto {
+    if let Method::Auto { .. } = m {
         // its per-luminaire error model is measured once, on first use: not part of the throughput
         for (l, _) in lums {
             auto::model(l);
@@ -212,8 +215,8 @@ fn timed_eval(m: Method, lums: &[(&Luminaire, f64)], pts: &[(DVec3, DVec3)], min
         let v: Vec<f64> = pts
             .iter()
             .map(|(p, n)| {
-                if m == Method::Auto {
-                    auto::illuminance_scene(lums, *p, *n).0
+                if let Method::Auto { tol_permille } = m {
+                    auto::illuminance_scene_tol(lums, *p, *n, tol_permille as f64 * 1e-3).0
                 } else {
                     lums.iter().map(|(l, d)| d * shading::illuminance(m, l, *p, *n)).sum()
                 }
@@ -983,7 +986,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
         (ma / mb, median(rs), median(ts), worst)
     };
     s += "| method | mean NRMSE / cubature's | median per-luminaire NRMSE ratio | worst per-luminaire ratio | CPU time / cubature's (median) |\n|---|---|---|---|---|\n";
-    for m in ["cubature-adaptive:0", "cubature-adaptive", "cubature-adaptive:2", "cubature-dotout", "auto", "point"] {
+    for m in ["cubature-adaptive:0", "cubature-adaptive", "cubature-adaptive:2", "cubature-dotout", "auto", "auto:10", "point"] {
         if get(m, "near-field").is_empty() {
             continue;
         }
@@ -1000,11 +1003,28 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
         for (w, h) in sizes {
             let f = |m: &str| rows.iter().find(|r| r.case == room && r.method == m && r.width == w && r.height == h);
             let (Some(c), Some(p)) = (f("cubature"), f("point")) else { continue };
-            for m in ["point", "cubature", "cubature-adaptive", "cubature-adaptive:2", "auto"] {
+            for m in ["point", "cubature", "cubature-adaptive", "cubature-adaptive:2", "auto", "auto:10"] {
                 if let Some(r) = f(m) {
                     s += &format!("| {room} | {w}×{h} | `{m}` | {:.2} | {:.2} | {:.2} | {:.4} | {:.4} |\n", r.ms, r.ms / c.ms, r.ms / p.ms, r.nrmse, c.nrmse);
                 }
             }
+        }
+    }
+    // the goal of issue 6, item 3: auto at ≤ 1.5× point's time with cubature's error, office-24
+    {
+        let f = |m: &str| rows.iter().find(|r| r.case == "office-24" && r.method == m);
+        if let (Some(p), Some(c)) = (f("point"), f("cubature")) {
+            s += &format!("\nGoal of issue 6 (`auto` at ≤ 1.5× the time of `point` with cubature's error, office-24 at {}×{}): ", p.width, p.height);
+            let parts: Vec<String> = ["auto", "auto:10"]
+                .iter()
+                .filter_map(|m| f(m))
+                .map(|a| {
+                    let met = a.ms <= 1.5 * p.ms && a.nrmse <= c.nrmse;
+                    format!("`{}` {:.2}× point, NRMSE {:.4} against cubature's {:.4} — {}", a.method, a.ms / p.ms, a.nrmse, c.nrmse, if met { "met" } else { "**not met**" })
+                })
+                .collect();
+            s += &parts.join("; ");
+            s += ".\n";
         }
     }
     s += "\n## Work-plane average illuminance (|Eavg − Eavg_ref| / Eavg_ref)\n\n| luminaire | point | cubature | cubature-adaptive | cubature-adaptive:2 | auto |\n|---|---|---|---|---|---|\n";

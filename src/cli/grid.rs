@@ -148,7 +148,12 @@ pub fn compute(scene: &Scene, method: Method, height: f64, spacing: f64) -> Resu
 }
 
 /// Σ over the scene's luminaires of dimming × E(method, p, +Z) (direct light, module comment).
+/// `auto` takes the whole scene's budget at once (shading::auto::illuminance_scene_tol, as on the GPU).
 fn point_lux(scene: &Scene, method: Method, p: DVec3) -> f64 {
+    if let Method::Auto { tol_permille } = method {
+        let lums: Vec<(&crate::luminaire::Luminaire, f64)> = scene.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+        return shading::sanitize(shading::auto::illuminance_scene_tol(&lums, p, DVec3::Z, tol_permille as f64 * 1e-3).0);
+    }
     let e: f64 = scene.luminaires.iter().map(|l| l.dimming * shading::illuminance(method, &l.luminaire, p, DVec3::Z)).sum();
     shading::sanitize(e)
 }

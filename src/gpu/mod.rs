@@ -161,6 +161,16 @@ pub struct Renderer {
     ltc_loaded: bool,
     gloss_bgl: wgpu::BindGroupLayout,
     gloss_layout: wgpu::PipelineLayout,
+    /// `auto`'s layout (illum's 0–6 + its work lists 7 and indirect sizes 8; shaders/auto.wgsl), the
+    /// lists (header + 2 × `auto_cap` items of 8 bytes) and the indirect dispatch sizes.
+    auto_bgl: wgpu::BindGroupLayout,
+    auto_layout: wgpu::PipelineLayout,
+    auto_work: wgpu::Buffer,
+    auto_args: wgpu::Buffer,
+    /// Bound at 8 in the list passes, which read `auto_args` as their indirect sizes (a buffer may
+    /// not be both storage and indirect in one dispatch).
+    auto_args_spare: wgpu::Buffer,
+    auto_cap: u32,
     width: u32,
     height: u32,
     n_lums: u32,
@@ -239,6 +249,18 @@ impl Renderer {
         gloss_entries.extend([storage_entry(7, cs, true), storage_entry(8, cs, true), storage_entry(9, cs, false)]);
         let gloss_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("gloss"), entries: &gloss_entries });
         let gloss_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("gloss"), bind_group_layouts: &[Some(&gloss_bgl)], immediate_size: 0 });
+        let mut auto_entries = illum_entries.to_vec();
+        auto_entries.extend([storage_entry(7, cs, false), storage_entry(8, cs, false)]);
+        let auto_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("auto"), entries: &auto_entries });
+        let auto_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("auto"), bind_group_layouts: &[Some(&auto_bgl)], immediate_size: 0 });
+        let auto_work = Self::make_auto_work(&device, 1);
+        let auto_args = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("auto indirect sizes"),
+            size: 32,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
+            mapped_at_creation: false,
+        });
+        let auto_args_spare = device.create_buffer(&wgpu::BufferDescriptor { label: Some("auto indirect sizes (spare)"), size: 32, usage: wgpu::BufferUsages::STORAGE, mapped_at_creation: false });
         let gbuf_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gbuffer"),
             entries: &[uniform_entry(0, cs), storage_entry(1, cs, true), storage_entry(2, cs, false), storage_entry(3, cs, false)],
@@ -315,6 +337,12 @@ impl Renderer {
             ltc_loaded,
             gloss_bgl,
             gloss_layout,
+            auto_bgl,
+            auto_layout,
+            auto_work,
+            auto_args,
+            auto_args_spare,
+            auto_cap: 1,
             width: 1,
             height: 1,
             n_lums: 0,
@@ -356,6 +384,12 @@ impl Renderer {
     fn make_spec_buffer(device: &wgpu::Device, w: u32, h: u32) -> wgpu::Buffer {
         let st = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
         device.create_buffer(&wgpu::BufferDescriptor { label: Some("spec_accum"), size: (w as u64) * (h as u64) * 4, usage: st, mapped_at_creation: false })
+    }
+
+    /// `auto`'s work lists for `cap` pixels per dispatch (shaders/auto.wgsl `AutoWork`).
+    fn make_auto_work(device: &wgpu::Device, cap: u32) -> wgpu::Buffer {
+        let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
+        device.create_buffer(&wgpu::BufferDescriptor { label: Some("auto work lists"), size: 16 + 16 * cap as u64, usage, mapped_at_creation: false })
     }
 
     fn make_pixel_buffers(device: &wgpu::Device, w: u32, h: u32) -> (wgpu::Buffer, wgpu::Buffer, wgpu::Buffer, wgpu::Buffer) {
@@ -520,7 +554,7 @@ impl Renderer {
         self.lum_data = data;
         self.lum_src = only;
         self.auto_filled = false;
-        if self.method == Method::Auto {
+        if matches!(self.method, Method::Auto { .. }) {
             self.fill_auto();
         }
         self.profile_view = view;
@@ -550,7 +584,7 @@ impl Renderer {
             self.method = m;
             self.frames = 0;
         }
-        if m == Method::Auto && !self.auto_filled {
+        if matches!(m, Method::Auto { .. }) && !self.auto_filled {
             self.fill_auto();
         }
     }
@@ -650,6 +684,23 @@ impl Renderer {
                 cache: None,
             });
             self.pipelines.insert(key.clone(), p);
+        }
+        if !self.pipelines.contains_key(&key) && matches!(m, Method::Auto { .. }) {
+            let src = shaders::compose(m)?;
+            let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
+            // key → auto_classify; the other entry points under "key/entry"
+            for entry in ["auto_dispatch_args", "auto_gauss", "auto_near", "auto_classify"] {
+                let label = format!("{key}/{entry}");
+                let p = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(&label),
+                    layout: Some(&self.auto_layout),
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    cache: None,
+                });
+                self.pipelines.insert(if entry == "auto_classify" { key.clone() } else { label }, p);
+            }
         }
         if !self.pipelines.contains_key(&key) {
             let src = shaders::compose(m)?;
@@ -758,6 +809,17 @@ impl Renderer {
             wgpu::BindGroupEntry { binding: 6, resource: wgpu::BindingResource::TextureView(&self.axes_view) },
         ];
         let gloss = m.is_specular();
+        // Bands of rows of about BAND_PIXELS pixels, one submission each (illum_main.wgsl).
+        let band = (self.band_pixels / self.width.max(1)).max(8).div_ceil(8) * 8;
+        if matches!(m, Method::Auto { .. }) {
+            let cap = band * self.width;
+            if self.auto_cap < cap {
+                self.auto_work = Self::make_auto_work(&self.device, cap);
+                self.auto_cap = cap;
+            }
+            entries.push(wgpu::BindGroupEntry { binding: 7, resource: self.auto_work.as_entire_binding() });
+            entries.push(wgpu::BindGroupEntry { binding: 8, resource: self.auto_args.as_entire_binding() });
+        }
         if gloss {
             entries.push(wgpu::BindGroupEntry { binding: 7, resource: self.ltc_buf.as_entire_binding() });
             entries.push(wgpu::BindGroupEntry { binding: 8, resource: self.tri_buf.as_entire_binding() });
@@ -765,18 +827,24 @@ impl Renderer {
         }
         let bg = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("illum"),
-            layout: if gloss { &self.gloss_bgl } else { &self.illum_bgl },
+            layout: if gloss { &self.gloss_bgl } else if matches!(m, Method::Auto { .. }) { &self.auto_bgl } else { &self.illum_bgl },
             entries: &entries,
         });
         let pipeline = &self.pipelines[&m.label()];
-        // Bands of rows of about BAND_PIXELS pixels, one submission each (illum_main.wgsl).
-        let band = (self.band_pixels / self.width.max(1)).max(8).div_ceil(8) * 8;
+        let bg_lists = (matches!(m, Method::Auto { .. })).then(|| {
+            let mut e2 = entries.clone();
+            e2[8] = wgpu::BindGroupEntry { binding: 8, resource: self.auto_args_spare.as_entire_binding() };
+            self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("auto lists"), layout: &self.auto_bgl, entries: &e2 })
+        });
         // The reference pipelines sum one luminaire per dispatch: lavapipe (gallivm) caps every
         // loop at 65535 iterations per shader invocation, and the reference's quadrature loops,
         // counted over many luminaires, passed it (later luminaires then read 0;
         // examples/gpu_reference_order.rs).
         let chunks: Vec<(u32, u32)> = if matches!(m, Method::Reference | Method::SpecularReference) && self.n_lums > 1 {
             (0..self.n_lums).map(|i| (i, i + 1)).collect()
+        } else if matches!(m, Method::Auto { .. }) {
+            // groups of ≤ 32 luminaires: one bit each in auto's work-list masks
+            (0..self.n_lums.div_ceil(32).max(1)).map(|g| (32 * g, (32 * g + 32).min(self.n_lums))).collect()
         } else {
             vec![(0, self.n_lums)]
         };
@@ -791,6 +859,11 @@ impl Renderer {
                     self.queue.write_buffer(&self.frame_buf, 0, bytemuck::bytes_of(&fu));
                     let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("illum") });
                     let (first, last) = (y0 == 0 && ci == 0, y0 + rows >= self.height && ci + 1 == chunks.len());
+                    if matches!(m, Method::Auto { .. }) {
+                        self.encode_auto(&m.label(), &mut enc, &bg, bg_lists.as_ref().unwrap_or(&bg), rows, first, last);
+                        self.queue.submit([enc.finish()]);
+                        continue;
+                    }
                     {
                         let tw = self.pass_timer.as_ref().filter(|_| first || last).map(|q| wgpu::ComputePassTimestampWrites {
                             query_set: q,
@@ -808,6 +881,41 @@ impl Renderer {
             }
         }
         Ok(done + count)
+    }
+
+    /// `auto`'s passes of one band and luminaire group (shaders/auto.wgsl, its execution note): clear
+    /// the lists, classify every pixel (the point tier accumulated), turn the lists' lengths into
+    /// indirect sizes, then gauss4 and the near field over their lists only. The pass timer's start is
+    /// in the first band's classify pass, its end in the last band's near-field pass.
+    /// `bg_lists` binds a spare buffer in place of the indirect sizes.
+    fn encode_auto(&self, key: &str, enc: &mut wgpu::CommandEncoder, bg: &wgpu::BindGroup, bg_lists: &wgpu::BindGroup, rows: u32, first: bool, last: bool) {
+        let pipe = |entry: &str| &self.pipelines[&format!("{key}/{entry}")];
+        enc.clear_buffer(&self.auto_work, 0, Some(16));
+        let tw = |begin: bool, end: bool| {
+            self.pass_timer.as_ref().filter(|_| begin || end).map(|q| wgpu::ComputePassTimestampWrites {
+                query_set: q,
+                beginning_of_pass_write_index: if begin { Some(0) } else { None },
+                end_of_pass_write_index: if end { Some(1) } else { None },
+            })
+        };
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto classify"), timestamp_writes: tw(first, false) });
+            pass.set_pipeline(&self.pipelines[key]);
+            pass.set_bind_group(0, bg, &[]);
+            pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
+        }
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto indirect sizes"), timestamp_writes: None });
+            pass.set_pipeline(pipe("auto_dispatch_args"));
+            pass.set_bind_group(0, bg, &[]);
+            pass.dispatch_workgroups(1, 1, 1);
+        }
+        for (entry, offset, label) in [("auto_gauss", 0u64, "auto gauss4"), ("auto_near", 16, "auto near field")] {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(label), timestamp_writes: tw(false, last && offset == 16) });
+            pass.set_pipeline(pipe(entry));
+            pass.set_bind_group(0, bg_lists, &[]);
+            pass.dispatch_workgroups_indirect(&self.auto_args, offset);
+        }
     }
 
     /// Draws the display pass into `target` (a view of a texture of the renderer's size and

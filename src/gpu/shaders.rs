@@ -49,7 +49,7 @@ pub fn method_source(m: Method) -> Option<(&'static str, &'static str, u32)> {
         // Glossy (issue 7): their own pipelines (compose_gloss, compose_spec_reference), not illum_main.
         Method::CubatureLtc | Method::SpecularReference => return None,
         Method::CubatureAdaptive { levels } => ("cubature_adaptive.wgsl", CUBATURE_ADAPTIVE, levels),
-        Method::Auto => ("auto.wgsl", AUTO, 1),
+        Method::Auto { .. } => ("auto.wgsl", AUTO, 1),
     })
 }
 
@@ -83,13 +83,15 @@ pub fn is_progressive(m: Method) -> bool {
 /// The composed WGSL of the method's illuminance pipeline (entry point `illum_main`).
 pub fn compose(m: Method) -> Result<String, String> {
     let (_, src, variant) = method_source(m).ok_or_else(|| format!("method '{}' has no WGSL twin yet", m.name()))?;
-    if m == Method::Auto {
+    if let Method::Auto { tol_permille } = m {
         // auto.wgsl dispatches to two methods (and its own gauss4): their files with
         // `method_illuminance` renamed (variant 1 = cubature-adaptive's one level).
         let ren = |src: &str, to: &str| src.replace("fn method_illuminance(", &format!("fn {to}("));
+        // Its own entry points (auto_classify, auto_dispatch_args, auto_gauss, auto_near), no illum_main.
         return Ok(format!(
-            "{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{}\n{}\n{src}\n{ILLUM_MAIN}",
+            "{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\nconst AUTO_TOL: f32 = {:?};\n{}\n{}\n{src}\n",
             common(false),
+            tol_permille as f32 * 1e-3,
             ren(POINT, "point_illuminance"),
             ren(CUBATURE_ADAPTIVE, "adaptive_illuminance")
         ));

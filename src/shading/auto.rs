@@ -49,6 +49,11 @@ use std::sync::{Arc, Mutex, OnceLock, Weak};
 
 /// The pixel's relative RMS error the budget aims at (the default tolerance).
 pub const TOLERANCE: f64 = 0.01;
+/// The default tolerance in ‰ (`Method::Auto { tol_permille }`; `auto:T` is T %).
+pub const DEFAULT_PERMILLE: u32 = 10;
+/// The largest tolerance `auto:T` accepts, ‰ (50 %: beyond the model's largest τ, 30 %, every tier is
+/// already point wherever the model allows it).
+pub const MAX_PERMILLE: u32 = 500;
 /// Fraction of the illuminance so far below which a luminaire's bound culls it.
 pub const CULL_FRACTION: f64 = 2e-4;
 /// Levels of the near-field tier.
@@ -253,13 +258,19 @@ fn eval_tier(t: Tier, q: &Query) -> f64 {
     }
 }
 
-/// `auto` for one luminaire: n = 1, so it may err by the tolerance of its own value.
+/// `auto` for one luminaire at the default tolerance: n = 1, so it may err by the tolerance of its
+/// own value.
 pub fn eval(q: &Query) -> f64 {
+    eval_tol(q, TOLERANCE)
+}
+
+/// [`eval`] at tolerance `tol`.
+pub fn eval_tol(q: &Query, tol: f64) -> f64 {
     let e = super::sanitize(point::eval(q));
     if !(e > 0.0) {
         return cubature_adaptive::eval(q, NEAR_LEVELS);
     }
-    let t = tier(q.lum, q.p, TOLERANCE);
+    let t = tier(q.lum, q.p, tol);
     if t == Tier::Point { e } else { eval_tier(t, q) }
 }
 

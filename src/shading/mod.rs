@@ -79,8 +79,9 @@ pub enum Method {
     /// Exact projected solid angle per fan triangle, refined by greedy bisection where the luminance
     /// varies, with `levels` extra profile lookups per fan triangle (issue 6, [`cubature_adaptive`]).
     CubatureAdaptive { levels: u32 },
-    /// Per luminaire and point the cheapest method within 1 % (issue 6, [`auto`]).
-    Auto,
+    /// Per luminaire and point the cheapest method within the tolerance, `tol_permille` ‰ of the
+    /// pixel's illuminance (issue 6, [`auto`]; `auto` = 1 %, `auto:T` = T %).
+    Auto { tol_permille: u32 },
 }
 
 /// Default number of samples of `mc`.
@@ -106,8 +107,16 @@ impl Method {
             "cubature+ltc" => Method::CubatureLtc,
             "specular-reference" => Method::SpecularReference,
             "cubature-adaptive" => Method::CubatureAdaptive { levels: cubature_adaptive::DEFAULT_LEVELS },
-            "auto" => Method::Auto,
+            "auto" => Method::Auto { tol_permille: auto::DEFAULT_PERMILLE },
             other => {
+                if let Some(t) = other.strip_prefix("auto:") {
+                    let pct: f64 = t.parse().map_err(|_| format!("method '{other}': the tolerance '{t}' is not a number (percent)"))?;
+                    let pm = (pct * 10.0).round();
+                    if !(pm >= 1.0 && pm <= auto::MAX_PERMILLE as f64) {
+                        return Err(format!("method '{other}': the tolerance must be 0.1 to {} (percent)", auto::MAX_PERMILLE / 10));
+                    }
+                    return Ok(Method::Auto { tol_permille: pm as u32 });
+                }
                 if let Some(n) = other.strip_prefix("cubature-adaptive:") {
                     let l: u32 = n.parse().map_err(|_| format!("method '{other}': the level count '{n}' is not a whole number"))?;
                     if l > cubature_adaptive::MAX_LEVELS {
@@ -122,7 +131,7 @@ impl Method {
                     Method::Mc { samples: s }
                 } else {
                     return Err(format!(
-                        "unknown method '{other}' (known: point, structured, mrp, closest, cubature-eq9, cubature, cubature-dotout, mc, mc:N, reference, lambert, cubature-adaptive, cubature-adaptive:N, auto, cubature+ltc, specular-reference, all)"
+                        "unknown method '{other}' (known: point, structured, mrp, closest, cubature-eq9, cubature, cubature-dotout, mc, mc:N, reference, lambert, cubature-adaptive, cubature-adaptive:N, auto, auto:T, cubature+ltc, specular-reference, all)"
                     ));
                 }
             }
@@ -145,7 +154,7 @@ impl Method {
             Method::CubatureLtc => "cubature+ltc",
             Method::SpecularReference => "specular-reference",
             Method::CubatureAdaptive { .. } => "cubature-adaptive",
-            Method::Auto => "auto",
+            Method::Auto { .. } => "auto",
         }
         .to_string()
     }
@@ -155,6 +164,7 @@ impl Method {
         match self {
             Method::Mc { samples } if *samples != MC_DEFAULT_SAMPLES => format!("mc:{samples}"),
             Method::CubatureAdaptive { levels } if *levels != cubature_adaptive::DEFAULT_LEVELS => format!("cubature-adaptive:{levels}"),
+            Method::Auto { tol_permille } if *tol_permille != auto::DEFAULT_PERMILLE => format!("auto:{}", *tol_permille as f64 / 10.0),
             m => m.name(),
         }
     }
@@ -184,7 +194,7 @@ impl Method {
             Method::Reference,
             Method::Lambert,
             Method::CubatureAdaptive { levels: cubature_adaptive::DEFAULT_LEVELS },
-            Method::Auto,
+            Method::Auto { tol_permille: auto::DEFAULT_PERMILLE },
         ]
     }
 }
@@ -318,7 +328,7 @@ fn eval(method: Method, q: &Query) -> f64 {
         Method::CubatureLtc => cubature::eval(q, cubature::Weighting::Eq10),
         Method::SpecularReference => reference::eval(q),
         Method::CubatureAdaptive { levels } => cubature_adaptive::eval(q, levels),
-        Method::Auto => auto::eval(q),
+        Method::Auto { tol_permille } => auto::eval_tol(q, tol_permille as f64 * 1e-3),
     }
 }
 
@@ -376,6 +386,15 @@ mod tests {
         assert_eq!(Method::parse("cubature-adaptive:2").unwrap().label(), "cubature-adaptive:2");
         assert_eq!(Method::parse("cubature-adaptive:2").unwrap().name(), "cubature-adaptive");
         assert!(Method::parse("cubature-adaptive:9").is_err());
+        // auto:T, T in percent (0.1 to 50)
+        assert_eq!(Method::parse("auto").unwrap(), Method::Auto { tol_permille: 10 });
+        assert_eq!(Method::parse("auto:1").unwrap().label(), "auto");
+        assert_eq!(Method::parse("auto:10").unwrap(), Method::Auto { tol_permille: 100 });
+        assert_eq!(Method::parse("auto:0.5").unwrap().label(), "auto:0.5");
+        assert_eq!(Method::parse("auto:10").unwrap().name(), "auto");
+        for bad in ["auto:0", "auto:51", "auto:x", "auto:-1", "auto:NaN", "auto:"] {
+            assert!(Method::parse(bad).unwrap_err().contains("tolerance"), "{bad}");
+        }
         for m in Method::specular_methods() {
             assert_eq!(Method::parse(&m.name()).unwrap(), m);
             assert!(m.is_specular() && !Method::all().contains(&m));
