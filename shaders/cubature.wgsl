@@ -9,6 +9,35 @@
 // COS_OUT_MIN is shading::COS_OUT_MIN (a last safety net; the light-plane guard bounds 1/|cos θ_out|).
 const COS_OUT_MIN: f32 = 1e-12;
 
+// One corner of a fan triangle: v = x − p, I = I(ω) towards p, c = max(|cos θ_out|, COS_OUT_MIN),
+// k = max(0, cos θ_in); zero (c = 1) when x = p.
+struct CubCorner {
+    v: vec3f,
+    i: f32,
+    c: f32,
+    k: f32,
+};
+
+fn cub_corner(li: u32, qy: Query, x: vec3f) -> CubCorner {
+    var o: CubCorner;
+    o.v = x - qy.p;
+    o.i = 0.0;
+    o.c = 1.0;
+    o.k = 0.0;
+    let r = length(o.v);
+    if (r > 0.0) {
+        let d = o.v / r;
+        o.i = intensity_towards(li, -d);
+        o.c = max(abs(dot(d, lums[li].nadir.xyz)), COS_OUT_MIN);
+        o.k = max(dot(qy.n, d), 0.0);
+    }
+    return o;
+}
+
+// Each corner is looked up once, not once per triangle: the fan's centre q once, every clipped
+// vertex once (carried from one triangle to the next, vertex 0 kept for the last) — m + 2 lookups
+// for m triangles instead of 3m, with the same values (a SIMD software rasteriser pays for every
+// lookup, and a dynamically indexed private array of corner values would cost more than it saves).
 fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f32 {
     let qy = make_query(li, p, n);
     if (!qy.valid || qy.nclip == 0u) {
@@ -18,39 +47,34 @@ fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f
     let a_inv = 1.0 / lums[li].nadir.w;
     let m = qy.nclip;
     let tol = fan_tol(li);
+    let cq = cub_corner(li, qy, qy.q);
+    let c0 = cub_corner(li, qy, clip[0]);
+    var cb = c0;
     var e = 0.0;
     for (var t = 0u; t < m; t = t + 1u) {
+        let ca = cb;
+        if (t + 1u == m) {
+            cb = c0;
+        } else {
+            cb = cub_corner(li, qy, clip[t + 1u]);
+        }
         if (!(fan_area2(qy.q, m, t, nadir) > tol)) {
             continue;
         }
-        var v = array<vec3f, 3>(qy.q - qy.p, clip[t] - qy.p, clip[select(t + 1u, 0u, t + 1u == m)] - qy.p);
-        let omega = solid_angle(v[0], v[1], v[2]);
+        let omega = solid_angle(cq.v, ca.v, cb.v);
         if (!(omega > 0.0)) {
             continue;
         }
-        var ii = array<f32, 3>(0.0, 0.0, 0.0);
-        var cc = array<f32, 3>(0.0, 0.0, 0.0);
-        var kk = array<f32, 3>(0.0, 0.0, 0.0);
-        for (var j = 0u; j < 3u; j = j + 1u) {
-            let r = length(v[j]);
-            if (!(r > 0.0)) {
-                continue;
-            }
-            let d = v[j] / r;
-            ii[j] = intensity_towards(li, -d);
-            cc[j] = max(abs(dot(d, nadir)), COS_OUT_MIN);
-            kk[j] = max(dot(qy.n, d), 0.0);
-        }
         if (METHOD_VARIANT == 0u) {
-            e = e + omega / 3.0 * (ii[0] * a_inv / cc[0] * kk[0] + ii[1] * a_inv / cc[1] * kk[1] + ii[2] * a_inv / cc[2] * kk[2]);
+            e = e + omega / 3.0 * (cq.i * a_inv / cq.c * cq.k + ca.i * a_inv / ca.c * ca.k + cb.i * a_inv / cb.c * cb.k);
         } else if (METHOD_VARIANT == 1u) {
-            let lm = (ii[0] * a_inv / cc[0] + ii[1] * a_inv / cc[1] + ii[2] * a_inv / cc[2]) / 3.0;
-            let km = (kk[0] + kk[1] + kk[2]) / 3.0;
+            let lm = (cq.i * a_inv / cq.c + ca.i * a_inv / ca.c + cb.i * a_inv / cb.c) / 3.0;
+            let km = (cq.k + ca.k + cb.k) / 3.0;
             e = e + omega * lm * km;
         } else {
-            let cs = cc[0] + cc[1] + cc[2];
-            let proj = 0.5 * abs(lambert_edge(v[0], v[1], qy.n) + lambert_edge(v[1], v[2], qy.n) + lambert_edge(v[2], v[0], qy.n));
-            e = e + proj * (ii[0] + ii[1] + ii[2]) * a_inv / cs;
+            let cs = cq.c + ca.c + cb.c;
+            let proj = 0.5 * abs(lambert_edge(cq.v, ca.v, qy.n) + lambert_edge(ca.v, cb.v, qy.n) + lambert_edge(cb.v, cq.v, qy.n));
+            e = e + proj * (cq.i + ca.i + cb.i) * a_inv / cs;
         }
     }
     return e;
