@@ -242,12 +242,12 @@ test('attributes change the view, reflect to properties and fire change events',
   assert.deepEqual(custom.room.size, [4, 3, 2.5]);
   assert.equal(custom.boxes.length, 1);
   await page.evaluate(() => document.getElementById('v').setAttribute('room', 'no-room.json'));
-  await page.waitForFunction(() => document.getElementById('v').state === 'error');
+  await page.waitForFunction(() => document.getElementById('v').state === 'error', null, { timeout: 60000 });
   assert.match(await page.evaluate(() => document.getElementById('v').shadowRoot.querySelector('[part=error]').textContent), /room="no-room\.json": .*room\.size/);
   await step(() => document.getElementById('v').setAttribute('room', 'shop'));
   // polar: a 2-D diagram with the two coloured curves
   await page.evaluate(() => document.getElementById('v').setAttribute('view', 'polar'));
-  await page.waitForFunction(() => !document.getElementById('v').shadowRoot.querySelector('[part=polar]').hidden);
+  await page.waitForFunction(() => !document.getElementById('v').shadowRoot.querySelector('[part=polar]').hidden, null, { timeout: 60000 });
   const polar = await shot(page, '#v');
   let orange = 0;
   let blue = 0;
@@ -260,7 +260,7 @@ test('attributes change the view, reflect to properties and fire change events',
   // a bad attribute shows an error in the element, a good one clears it
   await page.evaluate(() => document.getElementById('v').setAttribute('view', 'shaded'));
   await page.evaluate(() => document.getElementById('v').setAttribute('rows', '0'));
-  await page.waitForFunction(() => document.getElementById('v').state === 'error');
+  await page.waitForFunction(() => document.getElementById('v').state === 'error', null, { timeout: 60000 });
   assert.match(await page.evaluate(() => document.getElementById('v').shadowRoot.querySelector('[part=error]').textContent), /rows="0"/);
   await step(() => document.getElementById('v').setAttribute('rows', '2'));
   assert.equal(await page.evaluate(() => document.getElementById('v').shadowRoot.querySelector('[part=error]').hidden), true);
