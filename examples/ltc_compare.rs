@@ -1,6 +1,8 @@
-//! Compares cubature+ltc (and its representative-point variant) with specular-reference.
+//! Compares cubature+ltc (its default, the lobe-sampled L·F; "mean" = the cubature's mean luminance
+//! L̄ = Σ L·G / Σ G, `cubature_ltc::MEAN_LUMINANCE`; "rp" = the luminance at the representative point)
+//! with specular-reference.
 //! cargo run --release --example ltc_compare [FILE|"" (Lambertian 0.6 m panel)] [F0 (default 1)] [v (print each case)]
-//! SPLIT=1: the split-sum Fresnel instead of Fresnel at the representative point. "rp" = luminance at the representative point.
+//! SPLIT=1: "mean" and "rp" with the split-sum Fresnel instead of Fresnel at the representative point.
 //! 360 cases: roughness 0.1-0.9, points 0-3 m off-axis on the floor under a luminaire at 2.5 m, eyes from grazing to steep.
 use glam::DVec3;
 use polylight::luminaire::Luminaire;
@@ -20,6 +22,15 @@ fn main() {
     let lum = Luminaire::new(Arc::new(ph), DVec3::new(0.0, 0.0, 2.5), DVec3::NEG_Z, DVec3::X, None, 16).unwrap();
     let t = LtcTable::builtin();
     let (mut se, mut se_rp, mut sr2, mut n, mut maxr, mut maxr_rp) = (0.0, 0.0, 0.0, 0, 0.0f64, 0.0f64);
+    let (mut se_m, mut maxr_m) = (0.0, 0.0f64);
+    let fr = std::env::var("SPLIT").is_err();
+    // LOBE_FB=mean / rp: the lobe samples' fallback is L̄ / L at x_rp (default: the blend of both).
+    let mut dv = cubature_ltc::DEFAULT;
+    match std::env::var("LOBE_FB").as_deref() {
+        Ok("mean") => (dv.lobe_blend, dv.luminance_at_rp) = (false, false),
+        Ok("rp") => (dv.lobe_blend, dv.luminance_at_rp) = (false, true),
+        _ => {}
+    }
     let (mut te, mut tr2, mut tmax, mut tn) = (0.0, 0.0, 0.0f64, 0);
     for &r in &[0.1, 0.2, 0.3, 0.5, 0.7, 0.9] {
         for &px in &[0.0, 0.5, 1.5, 3.0] {
@@ -31,8 +42,9 @@ fn main() {
                     let q = Query::new(&lum, p, DVec3::Z).unwrap();
                     let v = eye - p;
                     let sref = specular_reference::specular(&q, v, &mat, 96);
-                    let sl = cubature_ltc::specular(&q, v, &mat, t, cubature_ltc::Variant { fresnel_at_rp: std::env::var("SPLIT").is_err(), luminance_at_rp: false });
-                    let srp = cubature_ltc::specular(&q, v, &mat, t, cubature_ltc::Variant { fresnel_at_rp: std::env::var("SPLIT").is_err(), luminance_at_rp: true });
+                    let sl = cubature_ltc::specular(&q, v, &mat, t, dv);
+                    let sm = cubature_ltc::specular(&q, v, &mat, t, cubature_ltc::Variant { fresnel_at_rp: fr, ..cubature_ltc::MEAN_LUMINANCE });
+                    let srp = cubature_ltc::specular(&q, v, &mat, t, cubature_ltc::Variant { fresnel_at_rp: fr, luminance_at_rp: true, lobe_samples: false, lobe_blend: false });
                     let (lbar, _) = cubature_ltc::mean_luminance(&q);
                     let cos_v = v.normalize().z;
                     let c = t.lookup(cos_v, r);
@@ -48,13 +60,15 @@ fn main() {
                     if sref > 1e-5 * lbar {
                         se += (sl - sref).powi(2);
                         se_rp += (srp - sref).powi(2);
+                        se_m += (sm - sref).powi(2);
+                        maxr_m = maxr_m.max((sm - sref).abs() / sref);
                         sr2 += sref * sref;
                         n += 1;
                         maxr = maxr.max((sl - sref).abs() / sref);
                         maxr_rp = maxr_rp.max((srp - sref).abs() / sref);
                     }
                     if args.len() > 2 {
-                        println!("r {r} p {px} eye {ex},{ez}: ref {sref:.4} ltc {sl:.4} rp {srp:.4} bound {bound:.4} {}", if (sl - sref).abs() > bound { "OVER" } else { "" });
+                        println!("r {r} p {px} eye {ex},{ez}: ref {sref:.4} ltc {sl:.4} mean {sm:.4} rp {srp:.4} bound {bound:.4} {}", if (sl - sref).abs() > bound { "OVER" } else { "" });
                     }
                 }
             }
@@ -62,5 +76,13 @@ fn main() {
     }
     let rms = (sr2 / n as f64).sqrt();
     println!("total (albedo 0.5 + specular), n {tn}: NRMSE {:.4}, max rel {:.3}", (te / tn as f64).sqrt() / (tr2 / tn as f64).sqrt(), tmax);
-    println!("specular only, n {n}: NRMSE ltc {:.4} rp {:.4}; max rel ltc {:.3} rp {:.3}", (se / n as f64).sqrt() / rms, (se_rp / n as f64).sqrt() / rms, maxr, maxr_rp);
+    println!(
+        "specular only, n {n}: NRMSE ltc {:.4} mean {:.4} rp {:.4}; max rel ltc {:.3} mean {:.3} rp {:.3}",
+        (se / n as f64).sqrt() / rms,
+        (se_m / n as f64).sqrt() / rms,
+        (se_rp / n as f64).sqrt() / rms,
+        maxr,
+        maxr_m,
+        maxr_rp
+    );
 }

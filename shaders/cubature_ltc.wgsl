@@ -1,11 +1,15 @@
-// `cubature+ltc`: twin of src/shading/cubature_ltc.rs (default variant). Composed after
-// common.wgsl, a `ltc_table` binding and ltc.wgsl. The luminance towards the eye of a glossy point:
-//   L = ρ·E/π + L̄ · norm · F(v·h_rp) · ∫_P D dω,
-// E and L̄ = Σ L·G / Σ G from the cubature (Eq. 10: G_T = Ω_T·mean cos θ_in), ∫_P D the LTC integral
-// of the horizon-clipped polygon in the view frame, F Schlick's Fresnel at the half vector of the view
-// and the representative point (the lobe's main direction M·ẑ meeting the light plane, clamped into
-// the clipped polygon).
+// `cubature+ltc`: twin of src/shading/cubature_ltc.rs (the default variant, `DEFAULT`). Composed
+// after common.wgsl, a `ltc_table` binding and ltc.wgsl. The luminance towards the eye of a glossy
+// point:
+//   L = ρ·E/π + ⟨L·F⟩ · norm · ∫_P D dω,
+// E (and L̄ = Σ L·G / Σ G) from the cubature (Eq. 10: G_T = Ω_T·mean cos θ_in), ∫_P D the LTC integral
+// of the horizon-clipped polygon in the view frame, ⟨L·F⟩ the mean of the luminance × Schlick's
+// Fresnel over the 3×3 lobe directions M·ω_o that meet the polygon; where none does,
+// (u·L̄ + (1 − u)·L(x_rp))·F(v·h_rp) at the representative point (the lobe's main direction M·ẑ
+// meeting the light plane, clamped into the clipped polygon), u = min(1, 2·∫_P D / (D(ω_rp)·Ω_P)).
 const LTC_COS_OUT_MIN: f32 = 1e-12;
+const LTC_LOBE_GRID: u32 = 3u;     // cubature_ltc::LOBE_GRID
+const LTC_BLEND_GAIN: f32 = 2.0;   // cubature_ltc::BLEND_GAIN
 
 struct GlossOut {
     e: f32,     // irradiance (lx), the cubature's
@@ -26,6 +30,7 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     let tol = fan_tol(li);
     var e = 0.0;
     var g = 0.0;
+    var omega_p = 0.0;
     for (var t = 0u; t < m; t = t + 1u) {
         if (!(fan_area2(qy.q, m, t, nadir) > tol)) {
             continue;
@@ -46,6 +51,7 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
             lsum = lsum + intensity_towards(li, -d) * a_inv / max(abs(dot(d, nadir)), LTC_COS_OUT_MIN);
             ksum = ksum + max(dot(qy.n, d), 0.0);
         }
+        omega_p = omega_p + omega;
         e = e + omega * (lsum / 3.0) * (ksum / 3.0);
         g = g + omega * ksum / 3.0;
     }
@@ -76,12 +82,55 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     if (!(ff > 0.0)) {
         return out;
     }
-    // Representative point: M·ẑ = the third column of M = (M⁻¹)⁻¹.
     let mm = ltc_inverse(cell.minv);
+    let pos = lums[li].pos.xyz;
+    // Lobe samples: the LTC_LOBE_GRID² directions M·ω_o of the stratified grid on Malley's disk that
+    // meet the clipped polygon; the mean of L·F over them.
+    var ls = 0.0;
+    var hits = 0u;
+    for (var i = 0u; i < LTC_LOBE_GRID; i = i + 1u) {
+        for (var j = 0u; j < LTC_LOBE_GRID; j = j + 1u) {
+            let u0 = (f32(i) + 0.5) / f32(LTC_LOBE_GRID);
+            let u1 = (f32(j) + 0.5) / f32(LTC_LOBE_GRID);
+            let rr = sqrt(u0);
+            let ph = 6.283185307179586 * u1;
+            let wl = mm * vec3f(rr * cos(ph), rr * sin(ph), sqrt(max(1.0 - u0, 0.0)));
+            var w = t1 * wl.x + t2 * wl.y + qy.n * wl.z;
+            let wlen = length(w);
+            if (!(wlen > 0.0)) {
+                continue;
+            }
+            w = w / wlen;
+            if (!(dot(w, qy.n) > 0.0)) {
+                continue;
+            }
+            let den = dot(w, nadir);
+            var ts = -1.0;
+            if (den != 0.0) {
+                ts = dot(pos - qy.p, nadir) / den;
+            }
+            if (!(ts > 0.0 && ts < 3.0e38)) {
+                continue;
+            }
+            if (!ltc_inside_clip(m, nadir, qy.p + w * ts)) {
+                continue;
+            }
+            let h = normalize(vn + w);
+            let lw = intensity_towards(li, -w) * a_inv / max(abs(dot(w, nadir)), LTC_COS_OUT_MIN);
+            ls = ls + lw * ltc_fresnel_schlick(f0, max(dot(vn, h), 0.0));
+            hits = hits + 1u;
+        }
+    }
+    if (hits > 0u) {
+        out.spec = max(ls / f32(hits), 0.0) * cell.norm * ff;
+        return out;
+    }
+    // No sample met the polygon: the representative point x_rp (M·ẑ = the third column of M meeting
+    // the light plane, clamped into the clipped polygon), L = u·L̄ + (1 − u)·L(x_rp),
+    // u = min(1, BLEND_GAIN·ff / (D(ω_rp)·Ω_P)), F at x_rp.
     let dl = mm[2];
     var dir = t1 * dl.x + t2 * dl.y + qy.n * dl.z;
     dir = dir / max(length(dir), 1e-30);
-    let pos = lums[li].pos.xyz;
     let den = dot(dir, nadir);
     var tt = -1.0;
     if (den != 0.0) {
@@ -95,13 +144,39 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     let x = closest_point_clip(m, nadir, foot);
     let w = x - qy.p;
     let wl = length(w);
-    var mag = f0 * cell.norm + (1.0 - f0) * cell.fresnel;
-    if (wl > 0.0) {
-        let h = normalize(vn + w / wl);
-        mag = cell.norm * ltc_fresnel_schlick(f0, max(dot(vn, h), 0.0));
+    if (!(wl > 0.0)) {
+        out.spec = lbar * (f0 * cell.norm + (1.0 - f0) * cell.fresnel) * ff;
+        return out;
     }
-    out.spec = lbar * max(mag, 0.0) * ff;
+    let wu = w / wl;
+    let h = normalize(vn + wu);
+    let mag = cell.norm * ltc_fresnel_schlick(f0, max(dot(vn, h), 0.0));
+    // D(ω_rp) of the LTC: D_o(M⁻¹ω/|M⁻¹ω|)·|det M⁻¹|/|M⁻¹ω|³
+    let wo = cell.minv * vec3f(dot(wu, t1), dot(wu, t2), dot(wu, qy.n));
+    let lo = length(wo);
+    var u = 1.0;
+    if (lo > 0.0 && wo.z > 0.0) {
+        let d_rp = wo.z / lo / 3.141592653589793 * abs(determinant(cell.minv)) / (lo * lo * lo);
+        let uu = LTC_BLEND_GAIN * ff / (d_rp * omega_p);
+        if (uu >= 0.0 && uu < 3.0e38) {
+            u = min(uu, 1.0);
+        }
+    }
+    let lrp = intensity_towards(li, -wu) * a_inv / max(abs(dot(wu, nadir)), LTC_COS_OUT_MIN);
+    out.spec = (u * lbar + (1.0 - u) * lrp) * max(mag, 0.0) * ff;
     return out;
+}
+
+// x (a point of the light plane) inside the clipped polygon: the inside test of closest_point_clip
+// (geometry::closest_point_convex).
+fn ltc_inside_clip(m: u32, axis: vec3f, x: vec3f) -> bool {
+    var inside = true;
+    for (var i = 0u; i < m; i = i + 1u) {
+        let a = clip[i];
+        let b = clip[select(i + 1u, 0u, i + 1u == m)];
+        inside = inside && !(dot(cross(b - a, x - a), axis) < 0.0);
+    }
+    return inside;
 }
 
 fn ltc_inverse(a: mat3x3f) -> mat3x3f {

@@ -26,11 +26,11 @@
 use super::ggx::{self, Material};
 use super::ltc::{self, LtcTable};
 use super::{COS_OUT_MIN, Query, cubature, geometry};
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 use std::f64::consts::PI;
 
 /// The shading frame and the clipped polygon in it; None when nothing is visible or the view is below.
-fn setup(q: &Query, v: DVec3) -> Option<(f64, DVec3, DVec3, Vec<DVec3>)> {
+pub fn setup(q: &Query, v: DVec3) -> Option<(f64, DVec3, DVec3, Vec<DVec3>)> {
     if q.clipped.is_empty() || !v.is_finite() {
         return None;
     }
@@ -51,25 +51,43 @@ fn setup(q: &Query, v: DVec3) -> Option<(f64, DVec3, DVec3, Vec<DVec3>)> {
     Some((cos_v, t1, t2, local.collect()))
 }
 
-/// How the specular term gets its Fresnel factor and its luminance (the default is
-/// `Variant { fresnel_at_rp: true, luminance_at_rp: false }`; the others are measured in
-/// `examples/ltc_compare.rs`).
+/// How the specular term gets its Fresnel factor and its luminance (module comment; the default is
+/// [`DEFAULT`], the issue's original estimate [`MEAN_LUMINANCE`]; all are measured in
+/// `examples/ltc_nearfield.rs` and `examples/ltc_compare.rs`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Variant {
     /// true: Schlick's F(v·h_rp) at the half vector of the view and the representative point x_rp;
     /// false: the split-sum term F₀·norm + (1 − F₀)·fresnel of the table cell (Hill & Heitz 2016).
+    /// With `lobe_samples` it applies only where no sample meets the polygon.
     pub fresnel_at_rp: bool,
-    /// true: L̄ = the luminance of x_rp; false: the cubature's Σ L·G / Σ G.
+    /// true: L̄ = the luminance of x_rp; false: the cubature's Σ L·G / Σ G. With `lobe_samples` it
+    /// applies only where no sample meets the polygon (then L and F are taken at x_rp).
     pub luminance_at_rp: bool,
+    /// true: the mean of L·F over the [`LOBE_GRID`]² lobe directions that meet the polygon
+    /// ([`lobe_mean`]) replaces L̄·F.
+    pub lobe_samples: bool,
+    /// With `lobe_samples`, where no sample meets the polygon: L = u·L̄ + (1 − u)·L(x_rp) with
+    /// u = ∫_P D dω / (D(ω_rp)·Ω_P) ∈ [0, 1] ([`fallback_blend`]) instead of `luminance_at_rp`'s choice.
+    pub lobe_blend: bool,
 }
 
-pub const DEFAULT: Variant = Variant { fresnel_at_rp: true, luminance_at_rp: false };
+/// The default: the lobe-sampled L·F (module comment).
+pub const DEFAULT: Variant = Variant { fresnel_at_rp: true, luminance_at_rp: true, lobe_samples: true, lobe_blend: true };
+/// The estimate of the issue (the default until the near-field study): the cubature's L̄ = Σ L·G / Σ G,
+/// Fresnel at x_rp.
+pub const MEAN_LUMINANCE: Variant = Variant { fresnel_at_rp: true, luminance_at_rp: false, lobe_samples: false, lobe_blend: false };
+/// The gain k of the fallback's blend weight u = k·∫_P D / (D(ω_rp)·Ω_P) (measured: k = 1, 2, 4 give
+/// near-field specular NRMSE 0.092, 0.094, 0.096; the far-field `display.ies` at F₀ = 1: 0.085,
+/// 0.077, 0.077 — 0.077 being the mean luminance's own).
+pub const BLEND_GAIN: f64 = 2.0;
+/// Directions per axis of the lobe sample grid.
+pub const LOBE_GRID: usize = 3;
 
 /// The representative point x_rp: where the lobe's main direction M·ẑ (world: t1·x + t2·y + n·z)
 /// meets the light plane, clamped into the clipped polygon (when the direction points away from the
 /// plane: the polygon point closest to its far-out projection). Returns the unit direction p → x_rp,
 /// and whether the lobe direction reached the plane.
-fn representative(q: &Query, t1: DVec3, t2: DVec3, cell: &ltc::Cell) -> Option<(DVec3, bool)> {
+pub fn representative(q: &Query, t1: DVec3, t2: DVec3, cell: &ltc::Cell) -> Option<(DVec3, bool)> {
     let dl = cell.minv_mat().inverse().z_axis;
     let dir = (t1 * dl.x + t2 * dl.y + q.n * dl.z).normalize_or_zero();
     let lum = q.lum;
@@ -84,6 +102,49 @@ fn representative(q: &Query, t1: DVec3, t2: DVec3, cell: &ltc::Cell) -> Option<(
     if r > 0.0 && r.is_finite() { Some((d / r, reached)) } else { None }
 }
 
+/// The luminance L(w) = I(−w)/(A·|cos θ_out|) (cd/m²) that the polygon sends along −w towards p, for a
+/// unit direction w from p.
+fn luminance_towards(q: &Query, w: DVec3) -> f64 {
+    q.lum.intensity_towards(-w) / (q.lum.area_m2 * w.dot(q.lum.nadir).abs().max(COS_OUT_MIN))
+}
+
+/// The lobe-sampled mean of L·F (module comment): the [`LOBE_GRID`]² directions ω_o of the stratified
+/// grid on Malley's disk (u₀, u₁) = ((i + ½)/k, (j + ½)/k), ω_o = (√u₀ cos 2πu₁, √u₀ sin 2πu₁, √(1 − u₀)),
+/// mapped to the lobe by ω = M·ω_o (world: t1·x + t2·y + n·z), kept when ω is above the surface and
+/// meets the clipped polygon; each adds L(ω)·F(v·h_ω), h_ω = (v + ω)/|v + ω|. None when none is kept.
+/// `vn` the unit view, `m` the cell's M (any scale).
+pub fn lobe_mean(q: &Query, vn: DVec3, t1: DVec3, t2: DVec3, m: &DMat3, f0: f64) -> (f64, u32) {
+    let lum = q.lum;
+    let k = LOBE_GRID;
+    let (mut s, mut hits) = (0.0, 0u32);
+    for i in 0..k {
+        for j in 0..k {
+            let u0 = (i as f64 + 0.5) / k as f64;
+            let u1 = (j as f64 + 0.5) / k as f64;
+            let r = u0.sqrt();
+            let ph = 2.0 * PI * u1;
+            let wl = *m * DVec3::new(r * ph.cos(), r * ph.sin(), (1.0 - u0).max(0.0).sqrt());
+            let w = (t1 * wl.x + t2 * wl.y + q.n * wl.z).normalize_or_zero();
+            if !(w.dot(q.n) > 0.0) {
+                continue;
+            }
+            let den = w.dot(lum.nadir);
+            let t = if den != 0.0 { (lum.position - q.p).dot(lum.nadir) / den } else { -1.0 };
+            if !(t > 0.0 && t.is_finite()) {
+                continue;
+            }
+            let x = q.p + w * t;
+            if geometry::closest_point_convex(&q.clipped, lum.nadir, x).1 != geometry::Contact::Inside {
+                continue;
+            }
+            let h = (vn + w).normalize_or_zero();
+            s += luminance_towards(q, w) * ggx::fresnel_schlick(f0, vn.dot(h).max(0.0));
+            hits += 1;
+        }
+    }
+    (s, hits)
+}
+
 /// The specular luminance (cd/m²) towards `v` (from the point to the eye) with the cubature's mean
 /// luminance `lbar` given, by `variant`.
 pub fn specular_with(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, lbar: f64, variant: Variant) -> f64 {
@@ -92,26 +153,46 @@ pub fn specular_with(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, lbar
     }
     let Some((cos_v, t1, t2, local)) = setup(q, v) else { return 0.0 };
     let cell = table.lookup(cos_v, mat.roughness);
-    let ff = ltc::integrate_polygon(&cell.minv_mat(), &local);
+    let minv = cell.minv_mat();
+    let ff = ltc::integrate_polygon(&minv, &local);
     if !(ff > 0.0) {
         return 0.0;
     }
+    let vn = v.normalize();
+    let (ls, hits) = if variant.lobe_samples { lobe_mean(q, vn, t1, t2, &minv.inverse(), mat.specular) } else { (0.0, 0) };
+    if hits > 0 {
+        return (ls / hits as f64).max(0.0) * cell.norm * ff;
+    }
     let rp = if variant.fresnel_at_rp || variant.luminance_at_rp { representative(q, t1, t2, &cell) } else { None };
     let l = match rp {
-        Some((w, true)) if variant.luminance_at_rp => {
-            q.lum.intensity_towards(-w) / (q.lum.area_m2 * w.dot(q.lum.nadir).abs().max(COS_OUT_MIN))
+        Some((w, _)) if variant.lobe_samples && variant.lobe_blend => {
+            let u = fallback_blend(q, &minv, t1, t2, w, ff);
+            u * lbar + (1.0 - u) * luminance_towards(q, w)
         }
+        // with lobe samples (none met the polygon: it catches the lobe's tail only) x_rp also where
+        // the lobe direction does not reach the light plane
+        Some((w, reached)) if variant.luminance_at_rp && (reached || variant.lobe_samples) => luminance_towards(q, w),
         _ => lbar,
     };
     let mag = match rp {
         Some((w, _)) if variant.fresnel_at_rp => {
-            let vn = v.normalize();
             let h = (vn + w).normalize_or_zero();
             cell.norm * ggx::fresnel_schlick(mat.specular, vn.dot(h).max(0.0))
         }
         _ => mat.specular * cell.norm + (1.0 - mat.specular) * cell.fresnel,
     };
     l * mag.max(0.0) * ff
+}
+
+/// u = ∫_P D dω / (D(ω_rp)·Ω_P), clamped to [0, 1]: the mean of the LTC density over the clipped
+/// polygon (solid angle Ω_P, the fan's Σ Ω_T) relative to its value towards x_rp — 1 where D is
+/// uniform over P (a polygon small against the lobe: the cubature's L̄ is the lobe's mean), → 0 where
+/// the polygon catches only the lobe's tail next to x_rp (L(x_rp) is).
+pub fn fallback_blend(q: &Query, minv: &DMat3, t1: DVec3, t2: DVec3, w: DVec3, ff: f64) -> f64 {
+    let omega: f64 = geometry::fan(q.q, &q.clipped, q.lum.nadir).iter().map(|t| geometry::solid_angle(t[0] - q.p, t[1] - q.p, t[2] - q.p).max(0.0)).sum();
+    let d = ltc::ltc_eval(minv, minv.determinant().abs(), DVec3::new(w.dot(t1), w.dot(t2), w.dot(q.n)));
+    let u = BLEND_GAIN * ff / (d * omega);
+    if u.is_finite() { u.clamp(0.0, 1.0) } else { 1.0 }
 }
 
 /// The cubature's mean luminance Σ L·G / Σ G (cd/m²) and its irradiance E (lx).
