@@ -31,6 +31,10 @@ fn main() {
         Ok("rp") => (dv.lobe_blend, dv.luminance_at_rp) = (false, true),
         _ => {}
     }
+    // DIFFUSE=adaptive: E and L̄ from cubature-adaptive.
+    if std::env::var("DIFFUSE").map(|s| s == "adaptive").unwrap_or(false) {
+        dv.diffuse = cubature_ltc::Diffuse::Adaptive;
+    }
     let (mut te, mut tr2, mut tmax, mut tn) = (0.0, 0.0, 0.0f64, 0);
     for &r in &[0.1, 0.2, 0.3, 0.5, 0.7, 0.9] {
         for &px in &[0.0, 0.5, 1.5, 3.0] {
@@ -44,12 +48,13 @@ fn main() {
                     let sref = specular_reference::specular(&q, v, &mat, 96);
                     let sl = cubature_ltc::specular(&q, v, &mat, t, dv);
                     let sm = cubature_ltc::specular(&q, v, &mat, t, cubature_ltc::Variant { fresnel_at_rp: fr, ..cubature_ltc::MEAN_LUMINANCE });
-                    let srp = cubature_ltc::specular(&q, v, &mat, t, cubature_ltc::Variant { fresnel_at_rp: fr, luminance_at_rp: true, lobe_samples: false, lobe_blend: false });
+                    let srp = cubature_ltc::specular(&q, v, &mat, t, cubature_ltc::Variant { fresnel_at_rp: fr, luminance_at_rp: true, lobe_samples: false, lobe_blend: false, diffuse: cubature_ltc::Diffuse::Cubature });
                     let (lbar, _) = cubature_ltc::mean_luminance(&q);
                     let cos_v = v.normalize().z;
                     let c = t.lookup(cos_v, r);
                     let bound = lbar * c.norm * c.err_l1;
-                    let tl = polylight::shading::luminance(polylight::shading::Method::CubatureLtc, &lum, p, DVec3::Z, eye, &mat);
+                    // = shading::luminance(Method::CubatureLtc, ..) for the default
+                    let tl = 0.5 * cubature_ltc::mean_luminance_by(&q, dv.diffuse).1 / std::f64::consts::PI + sl;
                     let tr = 0.5 * polylight::shading::illuminance(polylight::shading::Method::Reference, &lum, p, DVec3::Z) / std::f64::consts::PI + sref;
                     if tr > 0.0 {
                         te += (tl - tr).powi(2);

@@ -250,10 +250,11 @@ fn main() {
         phs.retain(|(n, _)| fs.iter().any(|f| n.contains(f)));
     }
     let table = LtcTable::builtin();
-    let old = |fr: bool, lr: bool| Variant { fresnel_at_rp: fr, luminance_at_rp: lr, lobe_samples: false, lobe_blend: false };
+    let old = |fr: bool, lr: bool| Variant { fresnel_at_rp: fr, luminance_at_rp: lr, lobe_samples: false, lobe_blend: false, diffuse: cubature_ltc::Diffuse::Cubature };
     let variants: Vec<(&str, Spec)> = vec![
         ("MEAN_LUMINANCE (L̄ cubature, F at rp; the old default)", Box::new(move |q, v, m, t| cubature_ltc::specular(q, v, m, t, old(true, false)))),
         ("DEFAULT (lobe-sampled L·F, 3², the library's)", Box::new(move |q, v, m, t| cubature_ltc::specular(q, v, m, t, cubature_ltc::DEFAULT))),
+        ("DEFAULT with the cubature's L̄ (Diffuse::Cubature)", Box::new(move |q, v, m, t| cubature_ltc::specular(q, v, m, t, Variant { diffuse: cubature_ltc::Diffuse::Cubature, ..cubature_ltc::DEFAULT }))),
         ("lobe 3², fallback L̄", Box::new(move |q, v, m, t| cubature_ltc::specular(q, v, m, t, Variant { luminance_at_rp: false, lobe_blend: false, ..cubature_ltc::DEFAULT }))),
         ("lobe 3², fallback L(rp)", Box::new(move |q, v, m, t| cubature_ltc::specular(q, v, m, t, Variant { luminance_at_rp: true, lobe_blend: false, ..cubature_ltc::DEFAULT }))),
         ("split-sum Fresnel", Box::new(move |q, v, m, t| cubature_ltc::specular(q, v, m, t, old(false, false)))),
@@ -293,7 +294,14 @@ fn main() {
     let nw = glossy::VIEW_NAMES.len();
     // errs[variant][(r, v) or overall] = Vec over luminaires of (nrmse, mean_rel)
     let mut spec_errs: Vec<Vec<Vec<(f64, f64)>>> = vec![vec![Vec::new(); nr * nw + 1]; nv];
-    let tot_names = ["cubature ρE/π (diffuse only)", "cubature-adaptive ρE/π (diffuse only)", "cubature ρE/π + variant 0 (old cubature+ltc)", "cubature ρE/π + variant BEST (cubature+ltc at BEST = 1)", "cubature-adaptive ρE/π + variant BEST"];
+    let tot_names = [
+        "`cubature` ρE/π (diffuse only)",
+        "`cubature-adaptive` ρE/π (diffuse only)",
+        "`cubature` ρE/π + variant 0 (the old `cubature+ltc`)",
+        "`cubature` ρE/π + variant 2",
+        "`cubature-adaptive` ρE/π + variant BEST",
+        "`cubature_ltc::luminance` (`cubature+ltc` now)",
+    ];
     let mut tot_errs: Vec<Vec<Vec<(f64, f64)>>> = vec![vec![Vec::new(); nr * nw + 1]; tot_names.len()];
     let mut noise: Vec<f64> = Vec::new();
     let best = std::env::var("BEST").ok().and_then(|s| s.parse::<usize>().ok()).unwrap_or(1);
@@ -336,7 +344,7 @@ fn main() {
             let e_ad = cubature_adaptive::eval(&q, cubature_adaptive::DEFAULT_LEVELS);
             let rho = mat.albedo;
             rt.push(rho * e_ref / PI + sr);
-            let t = [rho * e_cub / PI, rho * e_ad / PI, rho * e_cub / PI + s_all[0], rho * e_cub / PI + s_all[best], rho * e_ad / PI + s_all[best]];
+            let t = [rho * e_cub / PI, rho * e_ad / PI, rho * e_cub / PI + s_all[0], rho * e_cub / PI + s_all[2], rho * e_ad / PI + s_all[best], cubature_ltc::luminance(&q, v, &mat, table)];
             for (k, x) in t.iter().enumerate() {
                 tots[k].push(*x);
             }

@@ -2,7 +2,7 @@
 // after common.wgsl, a `ltc_table` binding and ltc.wgsl. The luminance towards the eye of a glossy
 // point:
 //   L = ρ·E/π + ⟨L·F⟩ · norm · ∫_P D dω,
-// E (and L̄ = Σ L·G / Σ G) from the cubature (Eq. 10: G_T = Ω_T·mean cos θ_in), ∫_P D the LTC integral
+// E from cubature-adaptive (L̄ = E / P, P the clipped polygon's projected solid angle), ∫_P D the LTC integral
 // of the horizon-clipped polygon in the view frame, ⟨L·F⟩ the mean of the luminance × Schlick's
 // Fresnel over the 3×3 lobe directions M·ω_o that meet the polygon; where none does,
 // (u·L̄ + (1 − u)·L(x_rp))·F(v·h_rp) at the representative point (the lobe's main direction M·ẑ
@@ -12,7 +12,7 @@ const LTC_LOBE_GRID: u32 = 3u;     // cubature_ltc::LOBE_GRID
 const LTC_BLEND_GAIN: f32 = 2.0;   // cubature_ltc::BLEND_GAIN
 
 struct GlossOut {
-    e: f32,     // irradiance (lx), the cubature's
+    e: f32,     // irradiance (lx), cubature-adaptive's
     spec: f32,  // specular luminance (cd/m²)
 };
 
@@ -20,6 +20,11 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     var out: GlossOut;
     out.e = 0.0;
     out.spec = 0.0;
+    // E: cubature-adaptive (its default budget; cubature_adaptive.wgsl composed with its
+    // `method_illuminance` renamed). It runs make_query itself; the query is made again here (same
+    // clipped polygon in `clip`).
+    var rng = 0u;
+    let e = adaptive_illuminance(li, p, n, &rng);
     let qy = make_query(li, p, n);
     if (!qy.valid || qy.nclip == 0u) {
         return out;
@@ -28,38 +33,30 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     let a_inv = 1.0 / lums[li].nadir.w;
     let m = qy.nclip;
     let tol = fan_tol(li);
-    var e = 0.0;
-    var g = 0.0;
+    // Ω_P = Σ Ω_T over the fan (the fallback's blend) and P = the clipped polygon's projected solid
+    // angle (Lambert's edge sum): L̄ = E / P.
     var omega_p = 0.0;
+    var psum = 0.0;
     for (var t = 0u; t < m; t = t + 1u) {
+        let b = clip[select(t + 1u, 0u, t + 1u == m)] - qy.p;
+        psum = psum + lambert_edge(clip[t] - qy.p, b, qy.n);
         if (!(fan_area2(qy.q, m, t, nadir) > tol)) {
             continue;
         }
-        var v = array<vec3f, 3>(qy.q - qy.p, clip[t] - qy.p, clip[select(t + 1u, 0u, t + 1u == m)] - qy.p);
-        let omega = solid_angle(v[0], v[1], v[2]);
-        if (!(omega > 0.0)) {
-            continue;
+        let omega = solid_angle(qy.q - qy.p, clip[t] - qy.p, b);
+        if (omega > 0.0) {
+            omega_p = omega_p + omega;
         }
-        var lsum = 0.0;
-        var ksum = 0.0;
-        for (var j = 0u; j < 3u; j = j + 1u) {
-            let r = length(v[j]);
-            if (!(r > 0.0)) {
-                continue;
-            }
-            let d = v[j] / r;
-            lsum = lsum + intensity_towards(li, -d) * a_inv / max(abs(dot(d, nadir)), LTC_COS_OUT_MIN);
-            ksum = ksum + max(dot(qy.n, d), 0.0);
-        }
-        omega_p = omega_p + omega;
-        e = e + omega * (lsum / 3.0) * (ksum / 3.0);
-        g = g + omega * ksum / 3.0;
     }
     out.e = e;
-    if (!(f0 > 0.0) || !(g > 0.0) || !(e > 0.0)) {
+    if (!(f0 > 0.0)) {
         return out;
     }
-    let lbar = e / g;
+    let pp = 0.5 * abs(psum);
+    var lbar = 0.0;
+    if (pp > 0.0 && e > 0.0 && pp < 3.0e38) {
+        lbar = e / pp;
+    }
     let vw = eye - p;
     let vl = length(vw);
     if (!(vl > 0.0)) {

@@ -1,6 +1,6 @@
 // `specular-reference` on the GPU: the twin of src/shading/specular_reference.rs, accumulated over
-// frames. Composed after common.wgsl, reference.wgsl (its E), the gloss bindings, ltc.wgsl and
-// cubature_ltc.wgsl. Per pixel, luminaire and frame: SPEC_REF_SAMPLES light samples (uniform in the
+// frames. Composed after common.wgsl, reference.wgsl (its E), the gloss bindings and ltc.wgsl
+// (src/gpu/shaders.rs). Per pixel, luminaire and frame: SPEC_REF_SAMPLES light samples (uniform in the
 // area of the horizon-clipped polygon, a fan triangle chosen ∝ its area: p_L = r²/(A_clip·|cos θ_out|))
 // and as many GGX visible-normal samples (Heitz 2018; p_B = G₁(v)·D(h)/(4 n·v)), combined by the
 // balance heuristic (Veach & Guibas 1995): each adds L·f·cos θ_in / (N·(p_L + p_B)) with the

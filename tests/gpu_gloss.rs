@@ -50,7 +50,8 @@ fn cubature_ltc_matches_cpu_per_pixel() {
         for lu in &s.luminaires {
             l += lu.dimming * shading::luminance(Method::CubatureLtc, &lu.luminaire, p, n, eye, &m);
         }
-        let ed: f64 = s.luminaires.iter().map(|lu| lu.dimming * shading::illuminance(Method::Cubature, &lu.luminaire, p, n)).sum();
+        // the diffuse part: cubature+ltc's E (cubature-adaptive's)
+        let ed: f64 = s.luminaires.iter().map(|lu| lu.dimming * shading::illuminance(Method::CubatureLtc, &lu.luminaire, p, n)).sum();
         cpu_l[i] = l;
         cpu_s[i] = l - m.albedo * ed / std::f64::consts::PI;
         gpu_l[i] = gp[i][3] as f64 * e[i] as f64 / std::f64::consts::PI + sp[i] as f64;

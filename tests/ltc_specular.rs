@@ -255,6 +255,36 @@ fn no_nan_in_adversarial_cases() {
     }
 }
 
+/// The bench's near-field glossy set (src/bench/glossy.rs; examples/ltc_nearfield.rs) for a narrow
+/// beam seen from 2 cm to 1.5 m: the cubature's mean luminance L̄ = Σ L·G / Σ G (the estimate,
+/// `MEAN_LUMINANCE`) is dominated by the directions near the normal — straight into the beam — while a
+/// view at 30°–88° sees the beam's dark flank in its lobe; it over-estimates those reflections by up to
+/// 2000× (measured over the set's 12 points: specular NRMSE 3.95). The default samples the luminance
+/// in the LTC lobe (0.059). This test takes the set's 12 points at roughness 0.1 (48 items).
+#[test]
+fn near_field_specular_follows_the_lobe() {
+    use polylight::bench::{glossy, sets};
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tight_focused.ies");
+    let lum = sets::posed(&Arc::new(Photometry::load(&path).unwrap()));
+    let pts = sets::near_field_set(&lum, 12, 0x676c_6f73);
+    let items: Vec<glossy::Item> = glossy::items(&lum, &pts, false).into_iter().filter(|it| it.rough == 0).collect();
+    let t = LtcTable::builtin();
+    let (mut r, mut d, mut m) = (Vec::new(), Vec::new(), Vec::new());
+    for it in &items {
+        let mat = it.material();
+        let q = Query::new(&lum, it.p, it.n).unwrap();
+        let v = it.eye - it.p;
+        r.push(specular_reference::specular(&q, v, &mat, 24));
+        d.push(cubature_ltc::specular(&q, v, &mat, t, cubature_ltc::DEFAULT));
+        m.push(cubature_ltc::specular(&q, v, &mat, t, cubature_ltc::MEAN_LUMINANCE));
+    }
+    let (ed, em) = (sets::errors(&d, &r), sets::errors(&m, &r));
+    eprintln!("tight_focused.ies near field, {} items: specular NRMSE default {:.3} (mean rel {:.3}), mean luminance {:.3} (mean rel {:.3})", items.len(), ed.nrmse, ed.mean_rel, em.nrmse, em.mean_rel);
+    // measured: default NRMSE 0.012, mean rel 0.023; mean luminance NRMSE 3.70, mean rel 0.415
+    assert!(ed.nrmse < 0.05 && ed.mean_rel < 0.08, "default: {ed:?}");
+    assert!(em.nrmse > 1.0, "the mean luminance's failure is not reproduced: {em:?}");
+}
+
 #[test]
 fn shade_answers_luminance_with_eye_and_material() {
     let file = real_files().into_iter().next().unwrap();

@@ -64,15 +64,22 @@ pub const GLOSS_BINDINGS: &str = "struct GlossTri { v0: vec4f, v1: vec4f, v2: ve
 @group(0) @binding(9) var<storage, read_write> spec_accum: array<f32>;
 ";
 
-/// The composed WGSL of the `cubature+ltc` pipeline (entry point `gloss_main`).
+/// The composed WGSL of the `cubature+ltc` pipeline (entry point `gloss_main`): its E is
+/// cubature-adaptive's (`cubature_ltc::Diffuse::Adaptive`), whose file comes in with
+/// `method_illuminance` renamed `adaptive_illuminance` and its level count fixed at the default.
 pub fn compose_gloss() -> String {
-    format!("{TYPES}\n{}\n{GLOSS_BINDINGS}\n{LTC}\n{CUBATURE_LTC}", common(false))
+    let adaptive = CUBATURE_ADAPTIVE.replace("fn method_illuminance(", "fn adaptive_illuminance(").replace("METHOD_VARIANT", "GLOSS_ADAPTIVE_LEVELS");
+    format!(
+        "{TYPES}\n{}\n{GLOSS_BINDINGS}\nconst GLOSS_ADAPTIVE_LEVELS: u32 = {}u;\n{adaptive}\n{LTC}\n{CUBATURE_LTC}",
+        common(false),
+        crate::shading::cubature_adaptive::DEFAULT_LEVELS
+    )
 }
 
 /// The composed WGSL of the progressive `specular-reference` pipeline (entry point `spec_ref_main`):
-/// reference.wgsl gives its E.
+/// reference.wgsl gives its E; it uses ltc.wgsl's helpers, not cubature_ltc.wgsl.
 pub fn compose_spec_reference() -> String {
-    format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = 0u;\n{REFERENCE}\n{GLOSS_BINDINGS}\n{LTC}\n{CUBATURE_LTC}\n{SPECULAR_REFERENCE}", common(true))
+    format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = 0u;\n{REFERENCE}\n{GLOSS_BINDINGS}\n{LTC}\n{SPECULAR_REFERENCE}", common(true))
 }
 
 /// Whether the method's estimate is random and accumulates over frames.

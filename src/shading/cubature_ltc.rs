@@ -2,30 +2,51 @@
 //! polygonal light (Luksch, Prost, Wimmer 2020, §5: LTC for the specular lobe, the cubature for the
 //! photometric variation).
 //!
-//! L_out = ρ·E/π + L̄ · (F₀·norm + (1 − F₀)·fresnel) · ∫_P D dω
+//! L_out = ρ·E/π + ⟨L·F⟩_lobe · norm · ∫_P D dω
 //!
 //! - E: the diffuse cubature (`cubature`, Eq. 10) at the point; ρ the albedo.
-//! - L̄ = Σ L·G / Σ G: the cubature's mean luminance, its per-triangle mean luminances weighted by the
-//!   triangles' geometric factors G_T = Ω_T·mean cos θ_in ([`cubature::eval_with_weight`]); exact for a
-//!   uniform (Lambertian) emitter.
 //! - ∫_P D dω: the LTC integral ([`ltc::integrate_polygon`]) of the horizon-clipped polygon, expressed in
 //!   the shading frame (t1, t2, n) with the view in the t1–n plane ([`ggx::view_frame`]), transformed by
 //!   M⁻¹ of the table cell at (cos θ_v, roughness), clipped at z = 0 in the LTC space and summed over
 //!   its edges; `norm` from the same cell.
-//! - Fresnel (Schlick, F₀ = `specular`): F(v·h_rp) at the half vector of the view and the direction to
-//!   the *representative point* x_rp — where the lobe's main direction M·ẑ meets the light plane, clamped
-//!   into the clipped polygon. The table's split-sum term F₀·norm + (1 − F₀)·fresnel (the lobe-averaged
-//!   Fresnel of Hill & Heitz 2016) over-estimates the reflection of a polygon that catches only the tail
-//!   of a grazing lobe, where v·h is far larger than at the lobe's peak: measured with
-//!   `cargo run --release --example ltc_compare -- "" 0.04` (Lambertian 0.6 m panel, 360 cases, F₀ = 0.04)
-//!   the specular NRMSE against `specular-reference` is 0.64 with the split sum and 0.094 with F at x_rp.
-//! - The luminance variant at x_rp (`Variant::luminance_at_rp`) was measured too and is not better than
-//!   the cubature's L̄ (same example: NRMSE 0.134 vs 0.149 for bollard.ies at F₀ = 1), so L̄ stays.
+//! - ⟨L·F⟩_lobe, the luminance × Schlick's Fresnel (F₀ = `specular`) averaged over the part of the
+//!   lobe the polygon covers, ∫_P L·F·D dω / ∫_P D dω, estimated by LTC importance sampling with a fixed
+//!   pattern ([`lobe_mean`]): the [`LOBE_GRID`]² = 9 directions ω = M·ω_o of a stratified grid of
+//!   cosine directions ω_o (Malley's method; M·ω_o is D-distributed, Heitz et al. 2016 §3) that meet
+//!   the clipped polygon, each with L(ω) = I(−ω)/(A·|cos θ_out|) and F(v·h_ω). As the directions are
+//!   D-distributed over the whole sphere, those that hit P are D-distributed over P: the mean over the
+//!   hits is a (ratio) estimate of exactly that average, deterministic (no noise; a pixel whose sample
+//!   crosses the polygon's edge steps by one sample's share).
+//! - Where no direction meets the polygon (it catches less than ~1/9 of the lobe: a polygon small
+//!   against the lobe, or only the lobe's tail), L = u·L̄ + (1 − u)·L(x_rp) and F = F(v·h_rp) at the
+//!   *representative point* x_rp — where the lobe's main direction M·ẑ meets the light plane, clamped
+//!   into the clipped polygon. L̄ = Σ L·G / Σ G is the cubature's mean luminance (its per-triangle mean
+//!   luminances weighted by G_T = Ω_T·mean cos θ_in, [`cubature::eval_with_weight`]; exact for a
+//!   uniform emitter), u = min(1, k·∫_P D dω / (D(ω_rp)·Ω_P)) ([`fallback_blend`], k = [`BLEND_GAIN`]):
+//!   the mean of D over the polygon against its value towards x_rp — 1 where D is nearly uniform over P
+//!   (L̄ is then the lobe's mean), → 0 where the polygon catches only the tail next to x_rp.
+//!
+//! # Why (measured; `cargo run --release --example ltc_nearfield -- 64`, all 57 files + a Lambertian
+//! # panel, the bench's near-field glossy set, reference noise NRMSE 0.0025)
+//! The issue's estimate L̄·F(x_rp) (`MEAN_LUMINANCE`) has specular NRMSE 0.794 there (34 at roughness
+//! 0.1, 88°; 10 at 0.1, 30°): in the near field L̄ is dominated by the directions near the normal,
+//! while the lobe of an oblique view sees another part of the polygon, and a directional file's L
+//! differs there by orders of magnitude (tight_focused.ies 4.6 cm under its polygon, view 88°: L̄ =
+//! 1.07e5 cd/m², the reference reflection 41 cd/m², L̄·LTC 8.1e4). Not a table bug: for the Lambertian
+//! panel (L̄ exact) the same set gives 0.13 (0.064 with the default). The default: 0.094 (L at x_rp
+//! alone 0.244; the luminance in the mirror direction 0.380; Σ_T L̄_T·LTC(T) over the cubature's fan
+//! triangles 0.68; the fan subdivided into 4⁴ triangles per triangle with F per triangle, the LTC's own
+//! limit, 0.102). The far field (`examples/ltc_compare.rs`, 6 files × F₀ 1 / 0.04) is unchanged within
+//! 3 % (no sample meets those small polygons, and u = 1 there: L̄ as before).
+//! - Fresnel at x_rp rather than the table's split-sum term F₀·norm + (1 − F₀)·fresnel (Hill & Heitz
+//!   2016): the split sum over-estimates the reflection of a polygon that catches only the tail of a
+//!   grazing lobe, where v·h is far larger than at the lobe's peak (`ltc_compare -- "" 0.04`, Lambertian
+//!   0.6 m panel, 360 cases: NRMSE 0.64 split sum, 0.094 F at x_rp).
 //! A view below the surface (n·v ≤ 0) gets no specular term (the surface is opaque and one-sided);
 //! views closer to grazing than the table's COS_THETA_MIN read its grazing column.
 use super::ggx::{self, Material};
 use super::ltc::{self, LtcTable};
-use super::{COS_OUT_MIN, Query, cubature, geometry};
+use super::{COS_OUT_MIN, Query, cubature, cubature_adaptive, geometry};
 use glam::{DMat3, DVec3};
 use std::f64::consts::PI;
 
@@ -69,13 +90,25 @@ pub struct Variant {
     /// With `lobe_samples`, where no sample meets the polygon: L = u·L̄ + (1 − u)·L(x_rp) with
     /// u = ∫_P D dω / (D(ω_rp)·Ω_P) ∈ [0, 1] ([`fallback_blend`]) instead of `luminance_at_rp`'s choice.
     pub lobe_blend: bool,
+    /// Where E (the diffuse term) and L̄ come from.
+    pub diffuse: Diffuse,
+}
+
+/// The diffuse term's method and the mean luminance L̄ that goes with it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Diffuse {
+    /// `cubature` (Eq. 10): E = Σ_T G_T·L̄_T, L̄ = E / Σ_T G_T, G_T = Ω_T·mean cos θ_in.
+    Cubature,
+    /// `cubature-adaptive` (its default budget): E = Σ_T P_T·L̄_T, L̄ = E / P, P the clipped polygon's
+    /// projected solid angle ([`geometry::projected_solid_angle`], = Σ_T P_T).
+    Adaptive,
 }
 
 /// The default: the lobe-sampled L·F (module comment).
-pub const DEFAULT: Variant = Variant { fresnel_at_rp: true, luminance_at_rp: true, lobe_samples: true, lobe_blend: true };
-/// The estimate of the issue (the default until the near-field study): the cubature's L̄ = Σ L·G / Σ G,
-/// Fresnel at x_rp.
-pub const MEAN_LUMINANCE: Variant = Variant { fresnel_at_rp: true, luminance_at_rp: false, lobe_samples: false, lobe_blend: false };
+pub const DEFAULT: Variant = Variant { fresnel_at_rp: true, luminance_at_rp: true, lobe_samples: true, lobe_blend: true, diffuse: Diffuse::Adaptive };
+/// The estimate of the issue (the default until the near-field study): the cubature's E and
+/// L̄ = Σ L·G / Σ G, Fresnel at x_rp.
+pub const MEAN_LUMINANCE: Variant = Variant { fresnel_at_rp: true, luminance_at_rp: false, lobe_samples: false, lobe_blend: false, diffuse: Diffuse::Cubature };
 /// The gain k of the fallback's blend weight u = k·∫_P D / (D(ω_rp)·Ω_P) (measured: k = 1, 2, 4 give
 /// near-field specular NRMSE 0.092, 0.094, 0.096; the far-field `display.ies` at F₀ = 1: 0.085,
 /// 0.077, 0.077 — 0.077 being the mean luminance's own).
@@ -197,13 +230,24 @@ pub fn fallback_blend(q: &Query, minv: &DMat3, t1: DVec3, t2: DVec3, w: DVec3, f
 
 /// The cubature's mean luminance Σ L·G / Σ G (cd/m²) and its irradiance E (lx).
 pub fn mean_luminance(q: &Query) -> (f64, f64) {
-    let (e, g) = cubature::eval_with_weight(q, cubature::Weighting::Eq10);
+    mean_luminance_by(q, DEFAULT.diffuse)
+}
+
+/// The mean luminance L̄ (cd/m²) and the irradiance E (lx) of the diffuse method `d`.
+pub fn mean_luminance_by(q: &Query, d: Diffuse) -> (f64, f64) {
+    let (e, g) = match d {
+        Diffuse::Cubature => cubature::eval_with_weight(q, cubature::Weighting::Eq10),
+        Diffuse::Adaptive => {
+            let v: Vec<DVec3> = q.clipped.iter().map(|x| *x - q.p).collect();
+            (cubature_adaptive::eval(q, cubature_adaptive::DEFAULT_LEVELS), geometry::projected_solid_angle(&v, q.n))
+        }
+    };
     (if g > 0.0 && e > 0.0 { e / g } else { 0.0 }, e)
 }
 
 /// The specular luminance of `cubature+ltc` (module comment), by `variant`.
 pub fn specular(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, variant: Variant) -> f64 {
-    let (lbar, _) = mean_luminance(q);
+    let (lbar, _) = mean_luminance_by(q, variant.diffuse);
     specular_with(q, v, mat, table, lbar, variant)
 }
 

@@ -70,8 +70,8 @@ pub enum Method {
     Mc { samples: u32 },
     Reference,
     Lambert,
-    /// Glossy: the luminance by LTC × the cubature's mean luminance (issue 7, [`cubature_ltc`]); its
-    /// illuminance is that of `cubature`.
+    /// Glossy: the luminance by LTC × the luminance sampled in the lobe (issue 7, [`cubature_ltc`]);
+    /// its illuminance (the diffuse term) is that of `cubature-adaptive`.
     CubatureLtc,
     /// Glossy: the converged luminance with the full GGX BRDF ([`specular_reference`]); its
     /// illuminance is that of `reference`.
@@ -315,7 +315,7 @@ fn eval(method: Method, q: &Query) -> f64 {
         Method::Mc { samples } => mc::eval(q, samples),
         Method::Reference => reference::eval(q),
         Method::Lambert => lambert::eval(q),
-        Method::CubatureLtc => cubature::eval(q, cubature::Weighting::Eq10),
+        Method::CubatureLtc => cubature_ltc::mean_luminance(q).1,
         Method::SpecularReference => reference::eval(q),
         Method::CubatureAdaptive { levels } => cubature_adaptive::eval(q, levels),
         Method::Auto => auto::eval(q),
