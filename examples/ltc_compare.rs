@@ -3,6 +3,8 @@
 //! with specular-reference.
 //! cargo run --release --example ltc_compare [FILE|"" (Lambertian 0.6 m panel)] [F0 (default 1)] [v (print each case)]
 //! SPLIT=1: "mean" and "rp" with the split-sum Fresnel instead of Fresnel at the representative point.
+//! LOBE_FB=mean|rp: the default's fallback L̄ or L(x_rp) instead of their blend; DIFFUSE=cubature: its E
+//! and L̄ from the cubature; OLD=1: the "ltc" column and the total by `MEAN_LUMINANCE` (the old default).
 //! 360 cases: roughness 0.1-0.9, points 0-3 m off-axis on the floor under a luminaire at 2.5 m, eyes from grazing to steep.
 use glam::DVec3;
 use polylight::luminaire::Luminaire;
@@ -31,9 +33,13 @@ fn main() {
         Ok("rp") => (dv.lobe_blend, dv.luminance_at_rp) = (false, true),
         _ => {}
     }
-    // DIFFUSE=adaptive: E and L̄ from cubature-adaptive.
-    if std::env::var("DIFFUSE").map(|s| s == "adaptive").unwrap_or(false) {
-        dv.diffuse = cubature_ltc::Diffuse::Adaptive;
+    // DIFFUSE=cubature: E and L̄ from the cubature (Eq. 10) instead of cubature-adaptive.
+    if std::env::var("DIFFUSE").map(|s| s == "cubature").unwrap_or(false) {
+        dv.diffuse = cubature_ltc::Diffuse::Cubature;
+    }
+    // OLD=1: the "ltc" column and the total with the estimate (`MEAN_LUMINANCE`: the cubature's E and L̄).
+    if std::env::var("OLD").is_ok() {
+        dv = cubature_ltc::MEAN_LUMINANCE;
     }
     let (mut te, mut tr2, mut tmax, mut tn) = (0.0, 0.0, 0.0f64, 0);
     for &r in &[0.1, 0.2, 0.3, 0.5, 0.7, 0.9] {

@@ -4,12 +4,13 @@
 //   L = ρ·E/π + ⟨L·F⟩ · norm · ∫_P D dω,
 // E from cubature-adaptive (L̄ = E / P, P the clipped polygon's projected solid angle), ∫_P D the LTC integral
 // of the horizon-clipped polygon in the view frame, ⟨L·F⟩ the mean of the luminance × Schlick's
-// Fresnel over the 3×3 lobe directions M·ω_o that meet the polygon; where none does,
+// Fresnel over the 3×3 lobe directions M·ω_o that meet the polygon (sampled where ∫_P D ≥ 0.03); where none does,
 // (u·L̄ + (1 − u)·L(x_rp))·F(v·h_rp) at the representative point (the lobe's main direction M·ẑ
 // meeting the light plane, clamped into the clipped polygon), u = min(1, 2·∫_P D / (D(ω_rp)·Ω_P)).
 const LTC_COS_OUT_MIN: f32 = 1e-12;
 const LTC_LOBE_GRID: u32 = 3u;     // cubature_ltc::LOBE_GRID
 const LTC_BLEND_GAIN: f32 = 2.0;   // cubature_ltc::BLEND_GAIN
+const LTC_LOBE_FF_MIN: f32 = 0.03; // cubature_ltc::LOBE_FF_MIN
 
 struct GlossOut {
     e: f32,     // irradiance (lx), cubature-adaptive's
@@ -85,8 +86,12 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     // meet the clipped polygon; the mean of L·F over them.
     var ls = 0.0;
     var hits = 0u;
-    for (var i = 0u; i < LTC_LOBE_GRID; i = i + 1u) {
-        for (var j = 0u; j < LTC_LOBE_GRID; j = j + 1u) {
+    var grid = LTC_LOBE_GRID;
+    if (!(ff >= LTC_LOBE_FF_MIN)) {
+        grid = 0u;
+    }
+    for (var i = 0u; i < grid; i = i + 1u) {
+        for (var j = 0u; j < grid; j = j + 1u) {
             let u0 = (f32(i) + 0.5) / f32(LTC_LOBE_GRID);
             let u1 = (f32(j) + 0.5) / f32(LTC_LOBE_GRID);
             let rr = sqrt(u0);

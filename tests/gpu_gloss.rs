@@ -9,23 +9,31 @@ use polylight::shading::{self, Method};
 use std::sync::Arc;
 
 fn glossy_scene() -> Scene {
+    glossy_scene_with("")
+}
+
+/// The glossy room, with `extra` luminaires (JSON objects, each followed by a comma) before its two.
+fn glossy_scene_with(extra: &str) -> Scene {
     let a = Arc::new(asymmetric(900.0, 0.6, 0.3));
     let b = Arc::new(lambertian(400.0, 0.3, 0.3));
     scene(
         r#"{"room":{"size":[4,3,2.8], "materials": {"floor": {"roughness": 0.25, "specular": 0.04}, "walls": {"roughness": 0.6, "specular": 0.02}}},
             "boxes":[{"min":[1.6,1.0,0],"max":[2.6,1.8,0.75],"reflectance":0.4, "roughness": 0.15, "specular": 0.05}],
-            "luminaires":[
+            "luminaires":[EXTRA
               {"photometry":"a","position":[2,1.5,2.6],"nadir":[0,0,-1],"c0":[1,0,0]},
               {"photometry":"b","position":[0.8,2.2,2.2],"nadir":[0.3,-0.2,-1],"c0":[0,1,0],"dimming":0.7}],
             "camera":{"position":[3.7,0.3,1.9],"target":[1.5,2.0,0.6],"fov_y_deg":75},
-            "method":"cubature+ltc"}"#,
+            "method":"cubature+ltc"}"#
+            .replace("EXTRA", extra)
+            .as_str(),
         &[("a", a), ("b", b)],
     )
 }
 
 #[test]
 fn cubature_ltc_matches_cpu_per_pixel() {
-    let s = glossy_scene();
+    // a third luminaire 20 cm over the glossy desk (near field: there the lobe samples meet the polygon)
+    let s = glossy_scene_with(r#"{"photometry":"a","position":[2.1,1.4,0.95],"nadir":[0,0,-1],"c0":[1,0,0],"dimming":0.3},"#);
     let mut r = renderer();
     r.resize(80, 60).unwrap();
     r.set_scene(&s).unwrap();
@@ -60,16 +68,25 @@ fn cubature_ltc_matches_cpu_per_pixel() {
     let smax = cpu_s.iter().copied().fold(0.0, f64::max);
     assert!(lmax > 0.0 && smax > 0.05 * lmax, "no highlight: max L {lmax}, max specular {smax}");
     let (mut worst, mut worst_s, mut n) = (0.0f64, 0.0f64, 0);
+    // pixels whose specular term comes from the lobe samples / from the fallback (cubature_ltc)
+    let (mut sampled, mut fallback) = (0, 0);
     for i in 0..e.len() {
         if cpu_l[i] < 1e-3 * lmax {
             continue;
+        }
+        let m = mats[gn[i][3] as usize];
+        if m.specular > 0.0 {
+            let (p, nn) = (d3(gp[i]), d3(gn[i]));
+            let hits: u32 = s.luminaires.iter().filter_map(|lu| shading::Query::new(&lu.luminaire, p, nn)).map(|q| shading::cubature_ltc::lobe_hits(&q, eye - p, &m, shading::ltc::LtcTable::builtin())).sum();
+            if hits > 0 { sampled += 1 } else { fallback += 1 }
         }
         n += 1;
         worst = worst.max((gpu_l[i] - cpu_l[i]).abs() / cpu_l[i]);
         worst_s = worst_s.max((sp[i] as f64 - cpu_s[i]).abs() / cpu_l[i]);
     }
-    eprintln!("cubature+ltc GPU vs CPU: {n} pixels, worst relative error of L {worst:.2e}, of the specular part {worst_s:.2e} (max L {lmax:.2} cd/m², max specular {smax:.2})");
+    eprintln!("cubature+ltc GPU vs CPU: {n} pixels ({sampled} with lobe samples, {fallback} glossy ones without), worst relative error of L {worst:.2e}, of the specular part {worst_s:.2e} (max L {lmax:.2} cd/m², max specular {smax:.2})");
     assert!(n > 1000, "only {n} pixels");
+    assert!(sampled > 50 && fallback > 50, "both paths of the specular term must be covered: {sampled} sampled, {fallback} fallback");
     assert!(worst < 1e-2 && worst_s < 1e-2, "worst {worst} / {worst_s}");
 }
 

@@ -113,6 +113,11 @@ pub const MEAN_LUMINANCE: Variant = Variant { fresnel_at_rp: true, luminance_at_
 /// near-field specular NRMSE 0.092, 0.094, 0.096; the far-field `display.ies` at F₀ = 1: 0.085,
 /// 0.077, 0.077 — 0.077 being the mean luminance's own).
 pub const BLEND_GAIN: f64 = 2.0;
+/// The lobe is sampled only where ∫_P D dω ≥ this: the 9 directions would meet a polygon holding
+/// less of the lobe's mass less than ~0.3 times on average (measured: the far-field specular NRMSE
+/// of rtappl_MIREL at F₀ = 1 is 0.0907 without the threshold, 0.0880 with it, the near field's the
+/// same; and the GPU skips the sample loop for most pixels of a room).
+pub const LOBE_FF_MIN: f64 = 0.03;
 /// Directions per axis of the lobe sample grid.
 pub const LOBE_GRID: usize = 3;
 
@@ -178,6 +183,18 @@ pub fn lobe_mean(q: &Query, vn: DVec3, t1: DVec3, t2: DVec3, m: &DMat3, f0: f64)
     (s, hits)
 }
 
+/// How many of the lobe's directions meet the polygon for the default (0: the fallback is taken) —
+/// for tests that must cover both paths.
+pub fn lobe_hits(q: &Query, v: DVec3, mat: &Material, table: &LtcTable) -> u32 {
+    let Some((cos_v, t1, t2, local)) = setup(q, v) else { return 0 };
+    let cell = table.lookup(cos_v, mat.roughness);
+    let minv = cell.minv_mat();
+    if !(mat.specular > 0.0) || !(ltc::integrate_polygon(&minv, &local) >= LOBE_FF_MIN) {
+        return 0;
+    }
+    lobe_mean(q, v.normalize(), t1, t2, &minv.inverse(), mat.specular).1
+}
+
 /// The specular luminance (cd/m²) towards `v` (from the point to the eye) with the cubature's mean
 /// luminance `lbar` given, by `variant`.
 pub fn specular_with(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, lbar: f64, variant: Variant) -> f64 {
@@ -192,7 +209,7 @@ pub fn specular_with(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, lbar
         return 0.0;
     }
     let vn = v.normalize();
-    let (ls, hits) = if variant.lobe_samples { lobe_mean(q, vn, t1, t2, &minv.inverse(), mat.specular) } else { (0.0, 0) };
+    let (ls, hits) = if variant.lobe_samples && ff >= LOBE_FF_MIN { lobe_mean(q, vn, t1, t2, &minv.inverse(), mat.specular) } else { (0.0, 0) };
     if hits > 0 {
         return (ls / hits as f64).max(0.0) * cell.norm * ff;
     }
