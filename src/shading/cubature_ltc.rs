@@ -1,10 +1,11 @@
 //! `cubature+ltc`: the luminance a glossy surface point sends towards the eye from a photometric
-//! polygonal light (Luksch, Prost, Wimmer 2020, §5: LTC for the specular lobe, the cubature for the
-//! photometric variation).
+//! polygonal light (Luksch, Prost, Wimmer 2020, §5: LTC for the specular lobe, a cubature for the
+//! diffuse term and the photometric variation).
 //!
 //! L_out = ρ·E/π + ⟨L·F⟩_lobe · norm · ∫_P D dω
 //!
-//! - E: the diffuse cubature (`cubature`, Eq. 10) at the point; ρ the albedo.
+//! - E: the diffuse term, `cubature-adaptive` (its default budget, [`cubature_adaptive::eval`]) at the
+//!   point; ρ the albedo. ([`Diffuse::Cubature`] takes the paper's cubature, Eq. 10, instead.)
 //! - ∫_P D dω: the LTC integral ([`ltc::integrate_polygon`]) of the horizon-clipped polygon, expressed in
 //!   the shading frame (t1, t2, n) with the view in the t1–n plane ([`ggx::view_frame`]), transformed by
 //!   M⁻¹ of the table cell at (cos θ_v, roughness), clipped at z = 0 in the LTC space and summed over
@@ -15,29 +16,36 @@
 //!   cosine directions ω_o (Malley's method; M·ω_o is D-distributed, Heitz et al. 2016 §3) that meet
 //!   the clipped polygon, each with L(ω) = I(−ω)/(A·|cos θ_out|) and F(v·h_ω). As the directions are
 //!   D-distributed over the whole sphere, those that hit P are D-distributed over P: the mean over the
-//!   hits is a (ratio) estimate of exactly that average, deterministic (no noise; a pixel whose sample
-//!   crosses the polygon's edge steps by one sample's share).
-//! - Where no direction meets the polygon (it catches less than ~1/9 of the lobe: a polygon small
-//!   against the lobe, or only the lobe's tail), L = u·L̄ + (1 − u)·L(x_rp) and F = F(v·h_rp) at the
+//!   hits is a (ratio) estimate of exactly that average; deterministic (no noise; a pixel whose sample
+//!   crosses the polygon's edge steps by one sample's share). Sampled only where ∫_P D dω ≥
+//!   [`LOBE_FF_MIN`] (below, the 9 directions would rarely meet the polygon).
+//! - Otherwise, or where no direction meets the polygon (a polygon small against the lobe, or one
+//!   that catches only the lobe's tail): L = u·L̄ + (1 − u)·L(x_rp) and F = F(v·h_rp) at the
 //!   *representative point* x_rp — where the lobe's main direction M·ẑ meets the light plane, clamped
-//!   into the clipped polygon. L̄ = Σ L·G / Σ G is the cubature's mean luminance (its per-triangle mean
-//!   luminances weighted by G_T = Ω_T·mean cos θ_in, [`cubature::eval_with_weight`]; exact for a
-//!   uniform emitter), u = min(1, k·∫_P D dω / (D(ω_rp)·Ω_P)) ([`fallback_blend`], k = [`BLEND_GAIN`]):
-//!   the mean of D over the polygon against its value towards x_rp — 1 where D is nearly uniform over P
-//!   (L̄ is then the lobe's mean), → 0 where the polygon catches only the tail next to x_rp.
+//!   into the clipped polygon. L̄ = E / P is the diffuse term's mean luminance (P = Σ_T P_T the
+//!   clipped polygon's projected solid angle; for [`Diffuse::Cubature`] Σ L·G / Σ G with
+//!   G_T = Ω_T·mean cos θ_in, [`cubature::eval_with_weight`]; both exact for a uniform emitter),
+//!   u = min(1, k·∫_P D dω / (D(ω_rp)·Ω_P)) ([`fallback_blend`], k = [`BLEND_GAIN`]): the mean of D over
+//!   the polygon against its value towards x_rp — 1 where D is nearly uniform over P (L̄ is then the
+//!   lobe's mean), → 0 where the polygon catches only the tail next to x_rp (L(x_rp) is).
 //!
-//! # Why (measured; `cargo run --release --example ltc_nearfield -- 64`, all 57 files + a Lambertian
-//! # panel, the bench's near-field glossy set, reference noise NRMSE 0.0025)
-//! The issue's estimate L̄·F(x_rp) (`MEAN_LUMINANCE`) has specular NRMSE 0.794 there (34 at roughness
-//! 0.1, 88°; 10 at 0.1, 30°): in the near field L̄ is dominated by the directions near the normal,
-//! while the lobe of an oblique view sees another part of the polygon, and a directional file's L
-//! differs there by orders of magnitude (tight_focused.ies 4.6 cm under its polygon, view 88°: L̄ =
-//! 1.07e5 cd/m², the reference reflection 41 cd/m², L̄·LTC 8.1e4). Not a table bug: for the Lambertian
-//! panel (L̄ exact) the same set gives 0.13 (0.064 with the default). The default: 0.094 (L at x_rp
-//! alone 0.244; the luminance in the mirror direction 0.380; Σ_T L̄_T·LTC(T) over the cubature's fan
-//! triangles 0.68; the fan subdivided into 4⁴ triangles per triangle with F per triangle, the LTC's own
-//! limit, 0.102). The far field (`examples/ltc_compare.rs`, 6 files × F₀ 1 / 0.04) is unchanged within
-//! 3 % (no sample meets those small polygons, and u = 1 there: L̄ as before).
+//! # Why (measured; `cargo run --release --example ltc_nearfield -- 64`: all 57 files of tests/data and
+//! # ../shared/photometry + a Lambertian panel on the bench's near-field glossy set, reference noise
+//! # NRMSE 0.0025; docs/ltc.md has the tables)
+//! The issue's estimate L̄·F(x_rp) with the cubature's L̄ (`MEAN_LUMINANCE`) has specular NRMSE 0.794
+//! there (34 at roughness 0.1, 88°; 10 at 0.1, 30°): in the near field L̄ is dominated by the
+//! directions near the normal, while the lobe of an oblique view sees another part of the polygon, and
+//! a directional file's L differs there by orders of magnitude (tight_focused.ies 4.6 cm under its
+//! polygon, view 88°, roughness 0.1: L̄ = 1.07e5 cd/m², the reference reflection 41 cd/m², L̄·LTC 8.1e4).
+//! Not a table bug: for the Lambertian panel (L̄ exact) the same set gives 0.13 (0.064 with the lobe
+//! samples). The default: 0.090 (L at x_rp alone 0.244; the luminance in the mirror direction 0.314;
+//! Σ_T L̄_T·LTC(T) over the cubature's fan triangles 0.68; the fan subdivided into 4⁴ triangles per
+//! triangle with F per triangle — the LTC's own limit — 0.102). The luminance (albedo 0.5): 0.119
+//! against 0.846 (`MEAN_LUMINANCE`) and 0.770 for the diffuse-only ρE/π of `cubature` (0.437 for that
+//! of `cubature-adaptive`); with the lobe samples but the cubature's E, 0.640 — the rest is the
+//! cubature's near-field E. The far field (`examples/ltc_compare.rs`, 6 files × F₀ 1 / 0.04) is as
+//! good or better in every case (specular NRMSE e.g. rtappl_MIREL 0.0896 → 0.0880, display.ies
+//! 0.0767 → 0.0742).
 //! - Fresnel at x_rp rather than the table's split-sum term F₀·norm + (1 − F₀)·fresnel (Hill & Heitz
 //!   2016): the split sum over-estimates the reflection of a polygon that catches only the tail of a
 //!   grazing lobe, where v·h is far larger than at the lobe's peak (`ltc_compare -- "" 0.04`, Lambertian
@@ -109,9 +117,9 @@ pub const DEFAULT: Variant = Variant { fresnel_at_rp: true, luminance_at_rp: tru
 /// The estimate of the issue (the default until the near-field study): the cubature's E and
 /// L̄ = Σ L·G / Σ G, Fresnel at x_rp.
 pub const MEAN_LUMINANCE: Variant = Variant { fresnel_at_rp: true, luminance_at_rp: false, lobe_samples: false, lobe_blend: false, diffuse: Diffuse::Cubature };
-/// The gain k of the fallback's blend weight u = k·∫_P D / (D(ω_rp)·Ω_P) (measured: k = 1, 2, 4 give
-/// near-field specular NRMSE 0.092, 0.094, 0.096; the far-field `display.ies` at F₀ = 1: 0.085,
-/// 0.077, 0.077 — 0.077 being the mean luminance's own).
+/// The gain k of the fallback's blend weight u = k·∫_P D / (D(ω_rp)·Ω_P) (measured with the cubature's
+/// L̄ and without [`LOBE_FF_MIN`]: k = 1, 2, 4 give near-field specular NRMSE 0.092, 0.094, 0.096; the
+/// far-field `display.ies` at F₀ = 1: 0.085, 0.077, 0.077 — 0.077 being the mean luminance's own).
 pub const BLEND_GAIN: f64 = 2.0;
 /// The lobe is sampled only where ∫_P D dω ≥ this: the 9 directions would meet a polygon holding
 /// less of the lobe's mass less than ~0.3 times on average (measured: the far-field specular NRMSE
