@@ -43,9 +43,9 @@
 //! triangle with F per triangle — the LTC's own limit — 0.102). The luminance (albedo 0.5): 0.119
 //! against 0.846 (`MEAN_LUMINANCE`) and 0.770 for the diffuse-only ρE/π of `cubature` (0.437 for that
 //! of `cubature-adaptive`); with the lobe samples but the cubature's E, 0.640 — the rest is the
-//! cubature's near-field E. The far field (`examples/ltc_compare.rs`, 6 files × F₀ 1 / 0.04) is as
-//! good or better in every case (specular NRMSE e.g. rtappl_MIREL 0.0896 → 0.0880, display.ies
-//! 0.0767 → 0.0742).
+//! cubature's near-field E. In the far field (`examples/ltc_compare.rs`, 6 files × F₀ 1 / 0.04) the
+//! specular NRMSE is as good or better in every case (e.g. rtappl_MIREL 0.0896 → 0.0880, display.ies
+//! 0.0767 → 0.0742) and the luminance's too but for bollard.ies at F₀ 0.04 (0.0052 → 0.0053).
 //! - Fresnel at x_rp rather than the table's split-sum term F₀·norm + (1 − F₀)·fresnel (Hill & Heitz
 //!   2016): the split sum over-estimates the reflection of a polygon that catches only the tail of a
 //!   grazing lobe, where v·h is far larger than at the lobe's peak (`ltc_compare -- "" 0.04`, Lambertian
