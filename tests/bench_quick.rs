@@ -51,6 +51,7 @@ fn quick_bench_outputs_are_complete_and_finite() {
         for (case, m) in [
             ("near-field-glossy", "cubature+ltc"),
             ("near-field-glossy", "cubature"),
+            ("near-field-glossy", "cubature-adaptive"),
             ("near-field-glossy", "specular-reference"),
             ("near-field-specular", "cubature+ltc"),
             ("near-field-specular", "specular-reference"),

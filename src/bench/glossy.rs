@@ -97,10 +97,13 @@ pub struct Out {
     pub ltc_spec: Vec<f64>,
     /// `cubature`: ρE/π.
     pub cub_total: Vec<f64>,
+    /// `cubature-adaptive`: ρE/π (the diffuse term `cubature+ltc` now uses, without its specular).
+    pub ada_total: Vec<f64>,
     pub t_ref: f64,
     pub t_ltc: f64,
     pub t_ltc_spec: f64,
     pub t_cub: f64,
+    pub t_ada: f64,
 }
 
 /// Evaluates `f` at every item, repeated until ≥ `min_s` seconds; (values, seconds per pass).
@@ -140,7 +143,9 @@ pub fn evaluate(lum: &Luminaire, items: &[Item], strata: usize, min_s: f64) -> O
         shading::luminance(Method::CubatureLtc, lum, it.p, it.n, it.eye, &m)
     });
     let (cub_total, t_cub) = timed(items, min_s, &|it| shading::luminance(Method::Cubature, lum, it.p, it.n, it.eye, &it.material()));
-    Out { ref_total: refs.iter().map(|r| r.0).collect(), ref_spec: refs.iter().map(|r| r.1).collect(), ltc_total, ltc_spec, cub_total, t_ref, t_ltc, t_ltc_spec, t_cub }
+    let ada = Method::CubatureAdaptive { levels: crate::shading::cubature_adaptive::DEFAULT_LEVELS };
+    let (ada_total, t_ada) = timed(items, min_s, &|it| shading::luminance(ada, lum, it.p, it.n, it.eye, &it.material()));
+    Out { ref_total: refs.iter().map(|r| r.0).collect(), ref_spec: refs.iter().map(|r| r.1).collect(), ltc_total, ltc_spec, cub_total, ada_total, t_ref, t_ltc, t_ltc_spec, t_cub, t_ada }
 }
 
 /// The errors of one roughness and view: (roughness index, view index, `cubature+ltc` specular term,

@@ -609,7 +609,7 @@ fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRo
 pub const GLOSSY_POINTS: (usize, usize) = (4, 12);
 
 /// The CPU glossy cases of one luminaire ([`glossy`]): rows `near-field-glossy` (`cubature+ltc`,
-/// `cubature` ρE/π, `specular-reference`) and `near-field-specular` (the specular term alone:
+/// `cubature` and `cubature-adaptive` ρE/π, `specular-reference`) and `near-field-specular` (the specular term alone:
 /// `cubature+ltc`, `specular-reference`). The reference: `specular_reference::STRATA`² samples per
 /// MC set (`--quick`: 16², not converged, a completeness check only).
 fn near_field_glossy(cx: &mut Ctx, name: &str, lum: &Luminaire, quick: bool, min_s: f64) {
@@ -620,7 +620,7 @@ fn near_field_glossy(cx: &mut Ctx, name: &str, lum: &Luminaire, quick: bool, min
     let strata = if quick { 16 } else { shading::specular_reference::STRATA };
     let o = glossy::evaluate(lum, &items, strata, min_s);
     let ni = items.len();
-    let bad = [&o.ltc_total, &o.ltc_spec, &o.cub_total, &o.ref_total].iter().map(|v| v.iter().filter(|x| !(x.is_finite() && **x >= 0.0)).count()).sum::<usize>();
+    let bad = [&o.ltc_total, &o.ltc_spec, &o.cub_total, &o.ada_total, &o.ref_total].iter().map(|v| v.iter().filter(|x| !(x.is_finite() && **x >= 0.0)).count()).sum::<usize>();
     if bad > 0 {
         cx.notes.push(format!("near-field-glossy {name}: {bad} non-finite or negative luminances"));
     }
@@ -629,6 +629,8 @@ fn near_field_glossy(cx: &mut Ctx, name: &str, lum: &Luminaire, quick: bool, min
     let c = "near-field-glossy";
     cx.row(&Method::CubatureLtc, name, c, wh, o.t_ltc * 1e3, "wall", eps(o.t_ltc), sets::errors(&o.ltc_total, &o.ref_total), "cpu", 0.0);
     cx.row(&Method::Cubature, name, c, wh, o.t_cub * 1e3, "wall", eps(o.t_cub), sets::errors(&o.cub_total, &o.ref_total), "cpu", 0.0);
+    let ada = Method::CubatureAdaptive { levels: shading::cubature_adaptive::DEFAULT_LEVELS };
+    cx.row(&ada, name, c, wh, o.t_ada * 1e3, "wall", eps(o.t_ada), sets::errors(&o.ada_total, &o.ref_total), "cpu", 0.0);
     cx.row(&Method::SpecularReference, name, c, wh, o.t_ref * 1e3, "wall", eps(o.t_ref), sets::errors(&o.ref_total, &o.ref_total), "cpu", 0.0);
     let c = "near-field-specular";
     cx.row(&Method::CubatureLtc, name, c, wh, o.t_ltc_spec * 1e3, "wall", eps(o.t_ltc_spec), sets::errors(&o.ltc_spec, &o.ref_spec), "cpu", 0.0);
@@ -799,9 +801,9 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
         .rows
         .iter()
         .filter(|r| r.device == "cpu" && r.method != "specular-reference" && r.case == "near-field-glossy")
-        .map(|r| (if r.method == "cubature+ltc" { 0 } else { 1 }, 1e6 / r.evals_per_s, r.nrmse))
+        .map(|r| (if r.method == "cubature+ltc" { 0 } else if r.method == "cubature" { 1 } else { 2 }, 1e6 / r.evals_per_s, r.nrmse))
         .collect();
-    let gl_cpu_labels: Vec<String> = ["cubature+ltc", "cubature (rhoE/pi)"].iter().map(|s| s.to_string()).collect();
+    let gl_cpu_labels: Vec<String> = ["cubature+ltc", "cubature (rhoE/pi)", "cubature-adaptive (rhoE/pi)"].iter().map(|s| s.to_string()).collect();
     write_png(
         charts::error_vs_time("GLOSSY LUMINANCE, CPU, NEAR-FIELD-GLOSSY", "MICROSECONDS PER LUMINANCE EVALUATION (ONE LUMINAIRE)", "NRMSE VS SPECULAR-REFERENCE", &gl_cpu_labels, &gl_cpu),
         &o.out.join("error_vs_time_glossy_cpu.png"),
@@ -894,6 +896,7 @@ fn glossy_report(cx: &Ctx) -> String {
         for (case, m, what) in [
             ("near-field-glossy", "cubature+ltc", ""),
             ("near-field-glossy", "cubature", " (ρE/π, no specular)"),
+            ("near-field-glossy", "cubature-adaptive", " (ρE/π, no specular: `cubature+ltc`'s diffuse term)"),
             ("near-field-glossy", "specular-reference", ""),
             ("near-field-specular", "cubature+ltc", " (specular term)"),
             ("near-field-specular", "specular-reference", " (specular term)"),
@@ -962,7 +965,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
     s += "- GPU sizes, frames: as the command says (defaults 1280×720 and 1920×1080, 10 timed frames with timestamps, 30 without; `office-24` at the first size only; the GPU `reference` (one frame) in `office` at the first size only).\n";
     s += "- `office`: the standard room `public/scenes/office.json` on the GPU; `office-24`: the same room with 24 luminaires (6 × 4 grid). Accuracy at sampled pixels against the CPU `reference` at the pixels' world points; `ms` = GPU time of the illuminance pass per frame (`timer`: `timestamp` = timestamp queries, median of the timed frames; `wall` = median submit-to-done wall time over 30 frames after warm-up).\n";
     s += "- CPU rows (`device` = cpu): `width` × `height` = the number of points, `ms` = wall time of one pass over them, `timer` = wall, `evals_per_s` = luminaire-point evaluations per second.\n";
-    s += "- `near-field-glossy` (issue 7): per luminaire, near-field points seen by an eye — the mirror view of the direction to the polygon's closest point, and 30°, 70°, 88° from the normal on its side — on glossy materials (perceptual roughness 0.1, 0.3, 0.6; F₀ 0.04; albedo 0.5); the luminance towards the eye (cd/m²) of `cubature+ltc` and the diffuse-only ρE/π of `cubature` against `specular-reference` converged on the CPU (src/bench/glossy.rs). `near-field-specular`: the specular term alone (albedo 0). `evals_per_s` = luminance evaluations per second.\n";
+    s += "- `near-field-glossy` (issue 7): per luminaire, near-field points seen by an eye — the mirror view of the direction to the polygon's closest point, and 30°, 70°, 88° from the normal on its side — on glossy materials (perceptual roughness 0.1, 0.3, 0.6; F₀ 0.04; albedo 0.5); the luminance towards the eye (cd/m²) of `cubature+ltc` and the diffuse-only ρE/π of `cubature` and `cubature-adaptive` against `specular-reference` converged on the CPU (src/bench/glossy.rs). `near-field-specular`: the specular term alone (albedo 0). `evals_per_s` = luminance evaluations per second.\n";
     s += "- `office-glossy`: `public/scenes/office_glossy.json` on the GPU (`office-glossy-24`: the same room with 24 luminaires, first size only): per pixel luminance towards the camera of `point`, `cubature` (ρE/π) and `cubature+ltc` against `specular-reference` accumulated on the GPU; the `specular-reference` row's errors are its own estimated MC noise.\n";
     s += "- `nrmse` = √(Σ(E − E_ref)²/Σ E_ref²); `mean_rel`, `max_rel` over the lit points (E_ref > 1 % of the case's largest); the glossy cases the same with luminance for E.\n\n";
 
