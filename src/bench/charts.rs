@@ -8,7 +8,7 @@ use tiny_skia::{Color, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
 /// A distinct colour per method index.
 pub fn method_colour(i: usize) -> Color {
-    const P: [(u8, u8, u8); 14] = [
+    const P: [(u8, u8, u8); 16] = [
         (31, 119, 180),
         (255, 127, 14),
         (44, 160, 44),
@@ -23,6 +23,8 @@ pub fn method_colour(i: usize) -> Color {
         (255, 0, 160),
         (0, 90, 50),
         (120, 120, 255),
+        (170, 110, 0),
+        (0, 160, 120),
     ];
     let (r, g, b) = P[i % P.len()];
     Color::from_rgba8(r, g, b, 255)
