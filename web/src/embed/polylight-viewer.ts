@@ -543,7 +543,9 @@ export class PolylightViewer extends HTMLElement implements Drawable {
 
   // ---------- drawing (called by the shared loop) ----------
   wantsFrame(): boolean {
-    if (!this.app || this.fallback || this.view === 'polar') return false;
+    // while an error is shown, no frame (a refinement still running would set the state back to
+    // ready under the error); the next successful apply clears it and marks the viewer dirty
+    if (!this.app || this.fallback || this.view === 'polar' || !this.errorEl.hidden) return false;
     return (this.dirty || this.accumulating) && (this.isVisible || this.owesFirstFrame);
   }
 
