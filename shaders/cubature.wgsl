@@ -35,9 +35,10 @@ fn cub_corner(li: u32, qy: Query, x: vec3f) -> CubCorner {
 }
 
 // Each corner is looked up once, not once per triangle: the fan's centre q once, every clipped
-// vertex once (carried from one triangle to the next, vertex 0 kept for the last) — m + 2 lookups
-// for m triangles instead of 3m, with the same values (a SIMD software rasteriser pays for every
-// lookup, and a dynamically indexed private array of corner values would cost more than it saves).
+// vertex once, carried from one triangle to the next — m + 2 lookups for m triangles instead of 3m
+// (vertex 0 is looked up again for the last triangle), with the same values. One call site in one
+// loop: a SIMD software rasteriser pays for every lookup written in the code (both sides of a branch
+// run), and the shader compiler for every inlined copy.
 fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f32 {
     let qy = make_query(li, p, n);
     if (!qy.valid || qy.nclip == 0u) {
@@ -47,34 +48,41 @@ fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f
     let a_inv = 1.0 / lums[li].nadir.w;
     let m = qy.nclip;
     let tol = fan_tol(li);
-    let cq = cub_corner(li, qy, qy.q);
-    let c0 = cub_corner(li, qy, clip[0]);
-    var cb = c0;
+    var cq: CubCorner;
+    var ca: CubCorner;
     var e = 0.0;
-    for (var t = 0u; t < m; t = t + 1u) {
-        let ca = cb;
-        if (t + 1u == m) {
-            cb = c0;
-        } else {
-            cb = cub_corner(li, qy, clip[t + 1u]);
+    // s = 0: q; s = 1: vertex 0; s ≥ 2: vertex (s − 1) mod m, the far corner of fan triangle s − 2
+    for (var s = 0u; s < m + 2u; s = s + 1u) {
+        var x = qy.q;
+        if (s >= 1u) {
+            x = clip[(s - 1u) % m];
         }
-        if (!(fan_area2(qy.q, m, t, nadir) > tol)) {
+        let cb = cub_corner(li, qy, x);
+        let cn = ca;
+        ca = cb;
+        if (s == 0u) {
+            cq = cb;
+        }
+        if (s < 2u) {
             continue;
         }
-        let omega = solid_angle(cq.v, ca.v, cb.v);
+        if (!(fan_area2(qy.q, m, s - 2u, nadir) > tol)) {
+            continue;
+        }
+        let omega = solid_angle(cq.v, cn.v, cb.v);
         if (!(omega > 0.0)) {
             continue;
         }
         if (METHOD_VARIANT == 0u) {
-            e = e + omega / 3.0 * (cq.i * a_inv / cq.c * cq.k + ca.i * a_inv / ca.c * ca.k + cb.i * a_inv / cb.c * cb.k);
+            e = e + omega / 3.0 * (cq.i * a_inv / cq.c * cq.k + cn.i * a_inv / cn.c * cn.k + cb.i * a_inv / cb.c * cb.k);
         } else if (METHOD_VARIANT == 1u) {
-            let lm = (cq.i * a_inv / cq.c + ca.i * a_inv / ca.c + cb.i * a_inv / cb.c) / 3.0;
-            let km = (cq.k + ca.k + cb.k) / 3.0;
+            let lm = (cq.i * a_inv / cq.c + cn.i * a_inv / cn.c + cb.i * a_inv / cb.c) / 3.0;
+            let km = (cq.k + cn.k + cb.k) / 3.0;
             e = e + omega * lm * km;
         } else {
-            let cs = cq.c + ca.c + cb.c;
-            let proj = 0.5 * abs(lambert_edge(cq.v, ca.v, qy.n) + lambert_edge(ca.v, cb.v, qy.n) + lambert_edge(cb.v, cq.v, qy.n));
-            e = e + proj * (cq.i + ca.i + cb.i) * a_inv / cs;
+            let cs = cq.c + cn.c + cb.c;
+            let proj = 0.5 * abs(lambert_edge(cq.v, cn.v, qy.n) + lambert_edge(cn.v, cb.v, qy.n) + lambert_edge(cb.v, cq.v, qy.n));
+            e = e + proj * (cq.i + cn.i + cb.i) * a_inv / cs;
         }
     }
     return e;
