@@ -138,17 +138,12 @@ var<workgroup> auto_e: array<f32, 2048>;
 
 @compute @workgroup_size(8, 8)
 fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_index) lix: u32) {
-    let w = frame.size.x;
-    let y = gid.y + frame.params.w;
-    if (gid.x >= w || y >= frame.size.y) {
+    let pix = surface_pixel(gid);
+    if (pix < 0) {
         return;
     }
-    let idx = y * w + gid.x;
-    let gp = gbuf_pos[idx];
-    if (gp.w < 0.0) {
-        return;
-    }
-    let p = gp.xyz;
+    let idx = u32(pix);
+    let p = gbuf_pos[idx].xyz;
     let n = gbuf_nrm[idx].xyz;
     let l0 = frame.lrange.x;
     let l1 = min(frame.lrange.y, l0 + AUTO_GROUP);

@@ -103,6 +103,21 @@ fn intensity_towards(li: u32, world_dir: vec3f) -> f32 {
     return intensity_local(li, to_local(li, world_dir));
 }
 
+// The pixel of a per-pixel invocation — its row offset by the band's first row (frame.params.w; the
+// renderer dispatches the image in bands of rows) — or −1 outside the frame or where no surface was hit.
+fn surface_pixel(gid: vec3u) -> i32 {
+    let w = frame.size.x;
+    let y = gid.y + frame.params.w;
+    if (gid.x >= w || y >= frame.size.y) {
+        return -1;
+    }
+    let idx = y * w + gid.x;
+    if (gbuf_pos[idx].w < 0.0) {
+        return -1;
+    }
+    return i32(idx);
+}
+
 // PCG hash (O'Neill 2014, "PCG: a family of simple fast space-efficient statistically good
 // algorithms for random number generation"), used as a per-pixel, per-frame random stream.
 fn pcg(v: u32) -> u32 {

@@ -196,27 +196,17 @@ fn ltc_inverse(a: mat3x3f) -> mat3x3f {
 // tris[i].v1.w = roughness, tris[i].v2.w = specular F₀).
 @compute @workgroup_size(8, 8)
 fn gloss_main(@builtin(global_invocation_id) gid: vec3u) {
-    let w = frame.size.x;
-    let h = frame.size.y;
-    let y = gid.y + frame.params.w;
-    if (gid.x >= w || y >= h) {
+    let pix = surface_pixel(gid);
+    if (pix < 0) {
         return;
     }
-    let idx = y * w + gid.x;
-    let gp = gbuf_pos[idx];
-    if (gp.w < 0.0) {
-        return;
-    }
-    let p = gp.xyz;
+    let idx = u32(pix);
+    let p = gbuf_pos[idx].xyz;
     let gn = gbuf_nrm[idx];
     let n = gn.xyz;
-    let ti = u32(max(gn.w, 0.0));
-    var rough = 1.0;
-    var f0 = 0.0;
-    if (ti < arrayLength(&gloss_tris)) {
-        rough = gloss_tris[ti].v1.w;
-        f0 = gloss_tris[ti].v2.w;
-    }
+    let mat = gloss_material(gn.w);
+    let rough = mat.x;
+    let f0 = mat.y;
     let eye = frame.cam_pos.xyz;
     var e = 0.0;
     var s = 0.0;

@@ -4,20 +4,13 @@
 
 @compute @workgroup_size(8, 8)
 fn illum_main(@builtin(global_invocation_id) gid: vec3u) {
-    let w = frame.size.x;
-    let h = frame.size.y;
-    // The renderer dispatches the image in bands of rows (frame.params.w = the band's first row), so
-    // that no single submission runs long (browsers' GPU watchdogs; an interactive UI).
-    let y = gid.y + frame.params.w;
-    if (gid.x >= w || y >= h) {
+    // (bands of rows, so that no single submission runs long: browsers' GPU watchdogs, an interactive UI)
+    let pix = surface_pixel(gid);
+    if (pix < 0) {
         return;
     }
-    let idx = y * w + gid.x;
-    let gp = gbuf_pos[idx];
-    if (gp.w < 0.0) {
-        return;
-    }
-    let p = gp.xyz;
+    let idx = u32(pix);
+    let p = gbuf_pos[idx].xyz;
     let n = gbuf_nrm[idx].xyz;
     var rng = pcg(idx ^ pcg(frame.size.w * 9781u + frame.params.z));
     var e = 0.0;

@@ -165,27 +165,17 @@ fn spec_reference(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32, 
 // specular MC estimate into `spec_accum` (both Σ over frames; the display divides by the count).
 @compute @workgroup_size(8, 8)
 fn spec_ref_main(@builtin(global_invocation_id) gid: vec3u) {
-    let w = frame.size.x;
-    let h = frame.size.y;
-    let y = gid.y + frame.params.w;
-    if (gid.x >= w || y >= h) {
+    let pix = surface_pixel(gid);
+    if (pix < 0) {
         return;
     }
-    let idx = y * w + gid.x;
-    let gp = gbuf_pos[idx];
-    if (gp.w < 0.0) {
-        return;
-    }
-    let p = gp.xyz;
+    let idx = u32(pix);
+    let p = gbuf_pos[idx].xyz;
     let gn = gbuf_nrm[idx];
     let n = gn.xyz;
-    let ti = u32(max(gn.w, 0.0));
-    var rough = 1.0;
-    var f0 = 0.0;
-    if (ti < arrayLength(&gloss_tris)) {
-        rough = gloss_tris[ti].v1.w;
-        f0 = gloss_tris[ti].v2.w;
-    }
+    let mat = gloss_material(gn.w);
+    let rough = mat.x;
+    let f0 = mat.y;
     let eye = frame.cam_pos.xyz;
     // one luminaire per dispatch (frame.lrange, src/gpu/mod.rs): its index enters the seed
     var rng = pcg(idx ^ pcg(frame.size.w * 9781u + frame.params.z + frame.lrange.x * 7919u));

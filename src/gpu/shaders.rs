@@ -62,6 +62,14 @@ pub const GLOSS_BINDINGS: &str = "struct GlossTri { v0: vec4f, v1: vec4f, v2: ve
 @group(0) @binding(7) var<storage, read> ltc_table: array<vec4f>;
 @group(0) @binding(8) var<storage, read> gloss_tris: array<GlossTri>;
 @group(0) @binding(9) var<storage, read_write> spec_accum: array<f32>;
+// (roughness, F₀) of the pixel's triangle, its index in the G-buffer normal's w; matte when none.
+fn gloss_material(tri_w: f32) -> vec2f {
+    let ti = u32(max(tri_w, 0.0));
+    if (ti < arrayLength(&gloss_tris)) {
+        return vec2f(gloss_tris[ti].v1.w, gloss_tris[ti].v2.w);
+    }
+    return vec2f(1.0, 0.0);
+}
 ";
 
 /// The composed WGSL of the `cubature+ltc` pipeline (entry point `gloss_main`): its E is
