@@ -18,7 +18,7 @@
 // with a bit mask of its luminaires per tier, to the gauss4 list and the near-field list;
 // `auto_args` turns the lists' lengths into indirect dispatch sizes; `auto_gauss` and `auto_near`
 // (one invocation per listed pixel, so one writer per pixel per pass) evaluate only the listed
-// luminaires. Why: a SIMD software rasteriser (lavapipe's gallivm, SwiftShader) executes both sides
+// luminaires. Why: a SIMD software rasteriser (lavapipe's gallivm; SwiftShader is built alike, not measured) executes both sides
 // of every branch under a lane mask, so in one kernel every pixel paid for gauss4 and the adaptive
 // cubature even where no luminaire needed them — measured on lavapipe, office-24 at 256×144 with
 // every tier forced to point: 751 ms against `point`'s 74 ms, 186 ms with the gauss4 and
