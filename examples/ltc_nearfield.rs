@@ -58,28 +58,21 @@ enum TriLum {
     DotOut,
 }
 
-/// Σ_T L̄_T · ∫_T D dω over the fan triangles (subdivided `sub` times), × norm × F; `fres_per_tri`:
-/// Fresnel at the half vector of each triangle's centroid direction, else at the representative point.
-fn fan_ltc(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, sub: u32, tl: TriLum, fres_per_tri: bool) -> f64 {
-    let Some((cos_v, t1, t2, _)) = cubature_ltc::setup(q, v) else { return 0.0 };
-    let cell = table.lookup(cos_v, mat.roughness);
-    let minv = cell.minv_mat();
-    let vn = v.normalize();
-    let f_rp = match cubature_ltc::representative(q, t1, t2, &cell) {
-        Some((w, _)) => ggx::fresnel_schlick(mat.specular, vn.dot((vn + w).normalize_or_zero()).max(0.0)),
-        None => mat.specular,
-    };
+/// Σ_T L̄_T·F_T·∫_T D dω × norm over the fan of the clipped polygon around `centre` (subdivided `sub`
+/// times), in the view frame (t1, t2, n): the shared sum of [`fan_ltc`] and [`rp_fan`].
+#[allow(clippy::too_many_arguments)]
+fn fan_sum(q: &Query, centre: DVec3, minv: &glam::DMat3, norm: f64, (t1, t2): (DVec3, DVec3), vn: DVec3, mat: &Material, sub: u32, tl: TriLum, fres_per_tri: bool, f_rp: f64) -> f64 {
     let loc = |x: DVec3| {
         let d = x - q.p;
         DVec3::new(d.dot(t1), d.dot(t2), d.dot(q.n))
     };
     let mut tris = Vec::new();
-    for t in geometry::fan(q.q, &q.clipped, q.lum.nadir) {
+    for t in geometry::fan(centre, &q.clipped, q.lum.nadir) {
         subdivide(t, sub, &mut tris);
     }
     let mut s = 0.0;
     for t in &tris {
-        let ff = ltc::integrate_polygon(&minv, &[loc(t[0]), loc(t[1]), loc(t[2])]);
+        let ff = ltc::integrate_polygon(minv, &[loc(t[0]), loc(t[1]), loc(t[2])]);
         if !(ff > 0.0) {
             continue;
         }
@@ -99,7 +92,21 @@ fn fan_ltc(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, sub: u32, tl: 
         };
         s += l * ff * f;
     }
-    s * cell.norm
+    s * norm
+}
+
+/// Σ_T L̄_T · ∫_T D dω over the fan triangles (subdivided `sub` times), × norm × F; `fres_per_tri`:
+/// Fresnel at the half vector of each triangle's centroid direction, else at the representative point.
+fn fan_ltc(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, sub: u32, tl: TriLum, fres_per_tri: bool) -> f64 {
+    let Some((cos_v, t1, t2, _)) = cubature_ltc::setup(q, v) else { return 0.0 };
+    let cell = table.lookup(cos_v, mat.roughness);
+    let minv = cell.minv_mat();
+    let vn = v.normalize();
+    let f_rp = match cubature_ltc::representative(q, t1, t2, &cell) {
+        Some((w, _)) => ggx::fresnel_schlick(mat.specular, vn.dot((vn + w).normalize_or_zero()).max(0.0)),
+        None => mat.specular,
+    };
+    fan_sum(q, q.q, &minv, cell.norm, (t1, t2), vn, mat, sub, tl, fres_per_tri, f_rp)
 }
 
 /// The luminance in the mirror direction of v (when it meets the clipped polygon), else `fallback`.
@@ -137,37 +144,7 @@ fn rp_fan(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, sub: u32, tl: T
     let Some((w, _)) = cubature_ltc::representative(q, t1, t2, &cell) else { return 0.0 };
     let f_rp = ggx::fresnel_schlick(mat.specular, vn.dot((vn + w).normalize_or_zero()).max(0.0));
     let Some(xr) = rp_point(q, w) else { return 0.0 };
-    let loc = |x: DVec3| {
-        let d = x - q.p;
-        DVec3::new(d.dot(t1), d.dot(t2), d.dot(q.n))
-    };
-    let mut tris = Vec::new();
-    for t in geometry::fan(xr, &q.clipped, q.lum.nadir) {
-        subdivide(t, sub, &mut tris);
-    }
-    let mut s = 0.0;
-    for t in &tris {
-        let ff = ltc::integrate_polygon(&minv, &[loc(t[0]), loc(t[1]), loc(t[2])]);
-        if !(ff > 0.0) {
-            continue;
-        }
-        let c = [lum_at(q, t[0]), lum_at(q, t[1]), lum_at(q, t[2])];
-        let l = match tl {
-            TriLum::Eq10 => (c[0].0 + c[1].0 + c[2].0) / 3.0,
-            TriLum::DotOut => {
-                let cs = c[0].2 + c[1].2 + c[2].2;
-                if cs > 0.0 { (c[0].1 + c[1].1 + c[2].1) / (q.lum.area_m2 * cs) } else { 0.0 }
-            }
-        };
-        let f = if fres_per_tri {
-            let w = ((t[0] + t[1] + t[2]) / 3.0 - q.p).normalize_or_zero();
-            ggx::fresnel_schlick(mat.specular, vn.dot((vn + w).normalize_or_zero()).max(0.0))
-        } else {
-            f_rp
-        };
-        s += l * ff * f;
-    }
-    s * cell.norm
+    fan_sum(q, xr, &minv, cell.norm, (t1, t2), vn, mat, sub, tl, fres_per_tri, f_rp)
 }
 
 /// mean(L·F) over k² fixed cosine-distributed directions of the LTC space mapped by M that meet the
