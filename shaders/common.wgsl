@@ -229,16 +229,22 @@ fn make_query(li: u32, point: vec3f, normal: vec3f) -> Query {
     return out;
 }
 
-// Closest point of the convex clipped polygon (counter-clockwise around `axis`) to x in its plane
-// (geometry::closest_point_convex).
-fn closest_point_clip(m: u32, axis: vec3f, x: vec3f) -> vec3f {
+// x (a point of the light plane) inside the convex clipped polygon (counter-clockwise around `axis`;
+// the inside test of geometry::closest_point_convex).
+fn inside_clip(m: u32, axis: vec3f, x: vec3f) -> bool {
     var inside = true;
     for (var i = 0u; i < m; i = i + 1u) {
         let a = clip[i];
         let b = clip[select(i + 1u, 0u, i + 1u == m)];
         inside = inside && !(dot(cross(b - a, x - a), axis) < 0.0);
     }
-    if (inside) {
+    return inside;
+}
+
+// Closest point of the convex clipped polygon (counter-clockwise around `axis`) to x in its plane
+// (geometry::closest_point_convex).
+fn closest_point_clip(m: u32, axis: vec3f, x: vec3f) -> vec3f {
+    if (inside_clip(m, axis, x)) {
         return x;
     }
     var best = 3.0e38;

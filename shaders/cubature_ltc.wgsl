@@ -114,7 +114,7 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
             if (!(ts > 0.0 && ts < 3.0e38)) {
                 continue;
             }
-            if (!ltc_inside_clip(m, nadir, qy.p + w * ts)) {
+            if (!inside_clip(m, nadir, qy.p + w * ts)) {
                 continue;
             }
             let h = normalize(vn + w);
@@ -167,18 +167,6 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     let lrp = intensity_towards(li, -wu) * a_inv / max(abs(dot(wu, nadir)), LTC_COS_OUT_MIN);
     out.spec = (u * lbar + (1.0 - u) * lrp) * max(mag, 0.0) * ff;
     return out;
-}
-
-// x (a point of the light plane) inside the clipped polygon: the inside test of closest_point_clip
-// (geometry::closest_point_convex).
-fn ltc_inside_clip(m: u32, axis: vec3f, x: vec3f) -> bool {
-    var inside = true;
-    for (var i = 0u; i < m; i = i + 1u) {
-        let a = clip[i];
-        let b = clip[select(i + 1u, 0u, i + 1u == m)];
-        inside = inside && !(dot(cross(b - a, x - a), axis) < 0.0);
-    }
-    return inside;
 }
 
 fn ltc_inverse(a: mat3x3f) -> mat3x3f {
