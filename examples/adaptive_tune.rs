@@ -213,6 +213,9 @@ fn variants() -> Vec<(String, F)> {
     v.push(("cubature".into(), Box::new(|q| (cubature::eval(q, cubature::Weighting::Eq10), 0))));
     for l in [0, 1, 2, 3, 4] {
         v.push((format!("lib:{l}"), Box::new(move |q| cubature_adaptive::eval_with(q, l))));
+        for md in [cubature_adaptive::Model::Luminance, cubature_adaptive::Model::Linear, cubature_adaptive::Model::LinearExact] {
+            v.push((format!("{md:?}:{l}"), Box::new(move |q| cubature_adaptive::eval_model(q, l, cubature_adaptive::SPLIT_CONTRAST, cubature_adaptive::SPLIT_REL_TOL, cubature_adaptive::SPLIT_SPAN, md))));
+        }
     }
     for w in [W::Mean, W::CosOut, W::CosIn] {
         v.push((format!("x0 {w:?}"), Box::new(move |q| eval(q, w, Split::None))));

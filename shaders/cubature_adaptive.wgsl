@@ -9,7 +9,11 @@
 // that triangle at the angular midpoint u_m = normalize(uₐ + u_b) of its edge with the largest
 // |Lₐ − L_b|·Θ; each half edge keeps half the cut edge's term and angle, the new edge u_m→u_c is
 // computed once for both halves, and the lookup at u_m is shared with a neighbour that cuts the same
-// edge. At most CA_MAX_TRIS triangles: 24 here, 64 in the CPU specification (MAX_TRIANGLES) — with
+// edge. Then each final triangle whose corners' |cos θ_out| spread by more than 0.05 takes the
+// least-squares line J = I/A ≈ α + β·c through its corners: where α > 0 (β clamped at 0),
+// E_T = α·G_T + β·P_T with G_T = ∫_T cos θ_in/cos θ_out dω ≈ P_T · Σ kₘ/cₘ / Σ kₘ over the edge
+// midpoints m (kₘ = max(n·uₘ, 0)) — exact for a Lambertian (α = 0) and nearly so for a constant
+// intensity, whose L ∝ 1/cos θ_out the luminance model underrates. At most CA_MAX_TRIS triangles: 24 here, 64 in the CPU specification (MAX_TRIANGLES) — with
 // 64 lavapipe's shader compiler takes more than 15 minutes (42 s at 24, 84 s at 32, measured with
 // tests/gpu_adaptive_auto.rs); the two differ only where more than 24 triangles would be made.
 const CA_COS_OUT_MIN: f32 = 1e-6;
@@ -17,6 +21,7 @@ const CA_SPLIT: f32 = 0.1;
 const CA_REL_TOL: f32 = 0.03;
 const CA_SPAN: f32 = 0.35;
 const CA_SMALL_CHORD: f32 = 0.02;
+const CA_LINEAR_SPREAD: f32 = 0.05;
 const CA_MAX_TRIS: u32 = 24u;
 const CA_MID_CACHE: u32 = 16u;
 
@@ -92,6 +97,39 @@ fn ca_finish(t0: CaTri, n: vec3f) -> CaTri {
         t.ind = max(t.ind, t.est);
     }
     return t;
+}
+
+// E_T of a final triangle: the intensity-linear model where it applies (header; CPU final_estimate).
+fn ca_final(t: CaTri, n: vec3f, nadir: vec3f) -> f32 {
+    let cmax = max(t.w.x, max(t.w.y, t.w.z));
+    let cmin = min(t.w.x, min(t.w.y, t.w.z));
+    if (!(cmax - cmin > CA_LINEAR_SPREAD)) {
+        return t.est;
+    }
+    let j = t.l * t.w;
+    let cb = (t.w.x + t.w.y + t.w.z) / 3.0;
+    let jb = (j.x + j.y + j.z) / 3.0;
+    let dc = t.w - vec3f(cb);
+    var beta = dot(dc, j - vec3f(jb)) / dot(dc, dc);
+    var alpha = jb - beta * cb;
+    if (!(alpha > 0.0)) {
+        return t.est;
+    }
+    if (beta < 0.0) {
+        beta = 0.0;
+        alpha = jb;
+    }
+    let psa = 0.5 * abs(t.t.x + t.t.y + t.t.z);
+    let m0 = ca_dir(vec3f(0.0), t.ua + t.ub);
+    let m1 = ca_dir(vec3f(0.0), t.ub + t.uc);
+    let m2 = ca_dir(vec3f(0.0), t.uc + t.ua);
+    let k = vec3f(max(dot(n, m0), 0.0), max(dot(n, m1), 0.0), max(dot(n, m2), 0.0));
+    let c = max(abs(vec3f(dot(m0, nadir), dot(m1, nadir), dot(m2, nadir))), vec3f(CA_COS_OUT_MIN));
+    let sk = k.x + k.y + k.z;
+    if (!(sk > 0.0)) {
+        return t.est;
+    }
+    return (alpha * dot(k, 1.0 / c) / sk + beta) * psa;
 }
 
 // The triangle with its corners rotated by one: (a, b, c) → (b, c, a).
@@ -208,7 +246,7 @@ fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f
     }
     var e = 0.0;
     for (var i = 0u; i < nt; i = i + 1u) {
-        e = e + ca_tris[i].est;
+        e = e + ca_final(ca_tris[i], qy.n, nadir);
     }
     return e;
 }

@@ -64,10 +64,11 @@ fn level_zero_is_dotout_and_the_budget_bounds_the_lookups() {
         let ph = Arc::new(Photometry::load(&root.join("tests/data").join(f)).expect(f));
         let lum = sets::posed(&ph);
         for (p, n) in sets::near_field_set(&lum, 24, 9) {
+            // level 0 with the luminance model alone (no intensity-linear final triangles) is dot-out
             let d = shading::illuminance(Method::CubatureDotout, &lum, p, n);
-            let a0 = shading::illuminance(Method::CubatureAdaptive { levels: 0 }, &lum, p, n);
-            assert!((a0 - d).abs() <= 1e-9 * d.abs().max(1e-300), "{f}: level 0 {a0} vs dot-out {d}");
             let q = Query::new(&lum, p, n).unwrap();
+            let (a0, _) = cubature_adaptive::eval_model(&q, 0, cubature_adaptive::SPLIT_CONTRAST, cubature_adaptive::SPLIT_REL_TOL, cubature_adaptive::SPLIT_SPAN, cubature_adaptive::Model::Luminance);
+            assert!((a0 - d).abs() <= 1e-9 * d.abs().max(1e-300), "{f}: level 0 {a0} vs dot-out {d}");
             let (_, l0) = cubature_adaptive::eval_with(&q, 0);
             // level 0: one lookup per node of the fan (q and the clipped vertices)
             assert!(l0 as usize <= q.clipped.len() + 1, "{f}: {l0} lookups for {} nodes", q.clipped.len() + 1);
@@ -97,5 +98,63 @@ fn work_plane_eavg_within_one_percent_where_cubature_misses_it() {
         let (ec, ea) = ((c - r).abs() / r, (a - r).abs() / r);
         eprintln!("{f}: work-plane Eavg error cubature {:.2} %, cubature-adaptive {:.2} %", 100.0 * ec, 100.0 * ea);
         assert!(ea <= 0.01, "{f}: cubature-adaptive Eavg off by {:.2} %", 100.0 * ea);
+    }
+}
+
+/// A luminaire of constant intensity (isotropic below its plane) with a 2 m × 1 m opening.
+fn constant_intensity() -> Photometry {
+    let ies = "IESNA:LM-63-2002\n[TEST] constant intensity\nTILT=NONE\n1 -1 1 3 1 1 2 2 1 0\n1 1 0\n0 45 90\n0\n500 500 500\n";
+    Photometry::parse(ies.as_bytes()).expect("constant-intensity IES")
+}
+
+#[test]
+fn intensity_linear_model_for_a_constant_intensity() {
+    // For constant I the luminance I/(A·cos θ_out) grows towards grazing, and the luminance model
+    // P_T·ΣI/(AΣc) underrates every triangle (Jensen); the intensity-linear model takes
+    // α = I/A, β = 0, so with the exact kernel G_T (Model::LinearExact) it is exact wherever the
+    // corners' cos θ_out spread (step 4), and the edge-midpoint rule (the default) comes close.
+    use polylight::shading::{Query, cubature_adaptive as ca};
+    let lum = sets::posed(&Arc::new(constant_intensity()));
+    let pts = sets::near_field_set(&lum, 48, 3);
+    let (mut se, mut sl, mut sx, mut sr) = (0.0, 0.0, 0.0, 0.0);
+    for (p, n) in &pts {
+        let r = shading::illuminance(Method::Reference, &lum, *p, *n);
+        let q = Query::new(&lum, *p, *n).unwrap();
+        let ev = |m: ca::Model| ca::eval_model(&q, 2, ca::SPLIT_CONTRAST, ca::SPLIT_REL_TOL, ca::SPLIT_SPAN, m).0;
+        let (lin, lum_model, exact) = (ev(ca::Model::Linear), ev(ca::Model::Luminance), ev(ca::Model::LinearExact));
+        assert!(lin.is_finite() && lin >= 0.0 && exact.is_finite() && exact >= 0.0);
+        se += (lin - r).powi(2);
+        sl += (lum_model - r).powi(2);
+        sx += (exact - r).powi(2);
+        sr += r * r;
+    }
+    let (e_lin, e_lum, e_exact) = ((se / sr).sqrt(), (sl / sr).sqrt(), (sx / sr).sqrt());
+    eprintln!("constant intensity, near field, level 2: NRMSE linear {e_lin:.4}, luminance model {e_lum:.4}, exact kernel {e_exact:.2e}");
+    assert!(e_exact < 0.01, "exact kernel {e_exact}");
+    assert!(e_lin < 0.5 * e_lum, "linear {e_lin} vs luminance model {e_lum}");
+}
+
+#[test]
+fn default_keeps_the_work_plane_eavg_within_one_percent() {
+    // synthetic_metres.ies (4 m × 2 m, I from 1000 to 1090 cd: L ∝ 1/cos θ_out) missed it by 5.7 %
+    // before the intensity-linear model; rtappl_LINETIK-S (1 m × 13 mm, in ../shared) by 1.6 % at one
+    // level
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files = vec![root.join("tests/data/synthetic_metres.ies")];
+    let linetik = root.join("../shared/photometry/rtappl_LINETIK-S_42184482.LDT");
+    if linetik.is_file() {
+        files.push(linetik);
+    } else {
+        eprintln!("NOTE: ../shared/photometry absent: rtappl_LINETIK-S_42184482.LDT not checked");
+    }
+    for f in files {
+        let ph = Arc::new(Photometry::load(&f).expect("file"));
+        let (lum, pts) = polylight::bench::run::work_plane(&ph, 9);
+        let sum = |m: Method| -> f64 { pts.iter().map(|(p, n)| shading::illuminance(m, &lum, *p, *n)).sum() };
+        let r = sum(Method::Reference);
+        let a = sum(Method::parse("cubature-adaptive").unwrap());
+        let e = (a - r).abs() / r;
+        eprintln!("{}: work-plane Eavg error of cubature-adaptive {:.2} %", f.display(), 100.0 * e);
+        assert!(e <= 0.01, "{}: cubature-adaptive Eavg off by {:.2} %", f.display(), 100.0 * e);
     }
 }

@@ -121,13 +121,13 @@ fn git_commit(root: &Path) -> String {
     }
 }
 
-/// The methods of the bench: every method of [`Method::all`], `cubature-adaptive:0` and `:2`, and
+/// The methods of the bench: every method of [`Method::all`], `cubature-adaptive:0` and `:1`, and
 /// `auto:10` (a 10 % budget: the issue-6 goal compares `auto` with cubature's error, which is far
 /// above the default 1 %).
 pub fn bench_methods() -> Vec<Method> {
     let mut v = Method::all();
     v.push(Method::CubatureAdaptive { levels: 0 });
-    v.push(Method::CubatureAdaptive { levels: 2 });
+    v.push(Method::CubatureAdaptive { levels: 1 });
     v.push(Method::Auto { tol_permille: 100 });
     v
 }
@@ -989,12 +989,26 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
         (ma / mb, median(rs), median(ts), worst)
     };
     s += "| method | mean NRMSE / cubature's | median per-luminaire NRMSE ratio | worst per-luminaire ratio | CPU time / cubature's (median) |\n|---|---|---|---|---|\n";
-    for m in ["cubature-adaptive:0", "cubature-adaptive", "cubature-adaptive:2", "cubature-dotout", "auto", "auto:10", "point"] {
+    for m in ["cubature-adaptive:0", "cubature-adaptive:1", "cubature-adaptive", "cubature-dotout", "auto", "auto:10", "point"] {
         if get(m, "near-field").is_empty() {
             continue;
         }
         let (a, b, t, w) = ratio_stats(m, "cubature", "near-field");
         s += &format!("| `{m}` | {a:.3} | {b:.3} | {w:.3} | {t:.2} |\n");
+    }
+    // the goals of issue 6, item 4 (near-field set): half of cubature's NRMSE at ≤ 1.5× its time, a quarter at ≤ 3×
+    {
+        let mut parts = Vec::new();
+        for (m, frac, tmax) in [("cubature-adaptive:1", 0.5, 1.5), ("cubature-adaptive", 0.25, 3.0)] {
+            if !get(m, "near-field").is_empty() {
+                let (a, _, t, _) = ratio_stats(m, "cubature", "near-field");
+                let met = a <= frac && t <= tmax;
+                parts.push(format!("`{m}` {a:.3}× the NRMSE at {t:.2}× the time (goal ≤ {frac}× at ≤ {tmax}×) — {}", if met { "met" } else { "**not met**" }));
+            }
+        }
+        if !parts.is_empty() {
+            s += &format!("\nGoals of issue 6, item 4 (near-field set, CPU): {}.\n", parts.join("; "));
+        }
     }
     s += "\nGPU time per frame against `cubature` (same adapter):\n\n| room | size | method | ms | × cubature | × point | NRMSE | cubature's NRMSE |\n|---|---|---|---|---|---|---|---|\n";
     for room in ["office", "office-24"] {
@@ -1006,7 +1020,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
         for (w, h) in sizes {
             let f = |m: &str| rows.iter().find(|r| r.case == room && r.method == m && r.width == w && r.height == h);
             let (Some(c), Some(p)) = (f("cubature"), f("point")) else { continue };
-            for m in ["point", "cubature", "cubature-adaptive", "cubature-adaptive:2", "auto", "auto:10"] {
+            for m in ["point", "cubature", "cubature-adaptive:1", "cubature-adaptive", "auto", "auto:10"] {
                 if let Some(r) = f(m) {
                     s += &format!("| {room} | {w}×{h} | `{m}` | {:.2} | {:.2} | {:.2} | {:.4} | {:.4} |\n", r.ms, r.ms / c.ms, r.ms / p.ms, r.nrmse, c.nrmse);
                 }
@@ -1030,12 +1044,12 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
             s += ".\n";
         }
     }
-    s += "\n## Work-plane average illuminance (|Eavg − Eavg_ref| / Eavg_ref)\n\n| luminaire | point | cubature | cubature-adaptive | cubature-adaptive:2 | auto |\n|---|---|---|---|---|---|\n";
+    s += "\n## Work-plane average illuminance (|Eavg − Eavg_ref| / Eavg_ref)\n\n| luminaire | point | cubature | cubature-adaptive:1 | cubature-adaptive | auto |\n|---|---|---|---|---|---|\n";
     let mut worst_ca: f64 = 0.0;
     for r in get("cubature", "work-plane") {
         let f = |m: &str| rows.iter().find(|x| x.case == "work-plane" && x.method == m && x.luminaire == r.luminaire).map(|x| x.eavg_rel).unwrap_or(f64::NAN);
         worst_ca = worst_ca.max(f("cubature-adaptive"));
-        s += &format!("| {} | {:.2}% | {:.2}% | {:.2}% | {:.2}% | {:.2}% |\n", r.luminaire, 100.0 * f("point"), 100.0 * f("cubature"), 100.0 * f("cubature-adaptive"), 100.0 * f("cubature-adaptive:2"), 100.0 * f("auto"));
+        s += &format!("| {} | {:.2}% | {:.2}% | {:.2}% | {:.2}% | {:.2}% |\n", r.luminaire, 100.0 * f("point"), 100.0 * f("cubature"), 100.0 * f("cubature-adaptive:1"), 100.0 * f("cubature-adaptive"), 100.0 * f("auto"));
     }
     s += &format!("\nWorst `cubature-adaptive` work-plane Eavg error: {:.2} %.\n\n", 100.0 * worst_ca);
     s += "## Mean over luminaires, per case\n\n| method | near-field NRMSE | near-field max rel | light-plane NRMSE | work-plane NRMSE | CPU evals/s (near-field, median) |\n|---|---|---|---|---|---|\n";

@@ -33,7 +33,21 @@
 //!    Bisection spends one lookup per step where the paper-era split in four spent three, and the
 //!    greedy order spends them on the triangles that carry the largest luminance contrast × P_T
 //!    (measured, `cargo run --release --example adaptive_tune`, docs/methods.md).
-//! 4. E = Σ_T E_T. `cubature-adaptive:0` (no budget) is `cubature-dotout`.
+//! 4. E = Σ_T E_T over the final triangles, each with the *intensity-linear* model where it applies:
+//!    L̄_T·P_T is exact when I ∝ cos θ_out (Lambertian) but underrates a triangle whose intensity
+//!    falls more slowly than cos θ_out towards grazing — for a constant I, L ∝ 1/c and
+//!    P_T·ΣI/(AΣc) = P_T·I/(A·c̄) < ∫ I/(A c) cos θ_in dω (Jensen); a 4 m × 2 m nearly isotropic
+//!    opening (synthetic_metres.ies) missed its work-plane Eavg by 5.7 %. So where the corners'
+//!    cᵢ spread by more than [`LINEAR_SPREAD`], fit the least-squares line Jᵢ ≈ α + β·cᵢ through the
+//!    corners (J = I/A) and, where α > 0 (β clamped at 0, then α = mean J), take
+//!    E_T = α·G_T + β·P_T with G_T = ∫_T cos θ_in/c dω, the illuminance kernel of a constant intensity.
+//!    G_T by the edge-midpoint rule G_T ≈ P_T·Σₘ kₘ/cₘ / Σₘ kₘ (uₘ the three edge midpoints,
+//!    kₘ = max(n·uₘ, 0), no lookups); exactly (Gauss's theorem on the plane, [`Model::LinearExact`])
+//!    it costs a solid angle and three logarithms per triangle: measured (`adaptive_tune`), NRMSE×
+//!    0.246 at 1.44× cubature's time (midpoint rule) against 0.227 at 1.59× (exact), against 0.264 at
+//!    1.33× before (the luminance model alone). α ≤ 0 (I falling faster than cos θ_out, a narrow
+//!    beam) keeps L̄_T·P_T, which is then the line through the origin, so E_T is continuous there.
+//!    `cubature-adaptive:0` (no budget) is `cubature-dotout` with this model.
 //! For an angularly tiny triangle the edge sum loses digits to cancellation (each term is O(θ), the
 //! sum O(θ²)): harmless in f64 (1e-16/θ relative), not in f32 (1e-7/θ² relative), so the WGSL twin
 //! takes P_T = Ω_T·mean(cos θ_in,i) where every edge of T spans less than [`SMALL_CHORD`] rad, which
@@ -53,8 +67,12 @@ pub const SPLIT_REL_TOL: f64 = 0.03;
 /// whatever its corners say (0: never).
 pub const SPLIT_SPAN: f64 = 0.35;
 /// Extra profile lookups per fan triangle of `cubature-adaptive` (each bisects one triangle);
-/// `cubature-adaptive:N` selects N (0 to [`MAX_LEVELS`]).
-pub const DEFAULT_LEVELS: u32 = 1;
+/// `cubature-adaptive:N` selects N (0 to [`MAX_LEVELS`]). The default is 2, the least that keeps
+/// the work-plane Eavg within 1 % of `reference` for every luminaire of the bench (at 1 a 1 m × 13 mm
+/// linear luminaire, rtappl_LINETIK-S, misses it by 1.6 %: its profile falls from 669 to 134 cd
+/// within 8° of γ, and four extra lookups cannot follow it); `cubature-adaptive:1` is the cheaper
+/// one (docs/methods.md measures both against issue 6's goals).
+pub const DEFAULT_LEVELS: u32 = 2;
 pub const MAX_LEVELS: u32 = 4;
 /// Most triangles the refinement keeps. The WGSL twin keeps at most [`GPU_MAX_TRIANGLES`]: a private
 /// array of 64 triangles takes lavapipe's shader compiler more than 15 minutes (42 s at 24).
@@ -68,8 +86,10 @@ pub const SMALL_CHORD: f64 = 0.02;
 
 #[derive(Clone, Copy, Default)]
 struct Tri {
-    /// corner directions (unit, from p)
+    /// corner directions (unit, from p), the corners on the light plane and their distances from p
     u: [DVec3; 3],
+    x: [DVec3; 3],
+    r: [f64; 3],
     /// corner luminances and their weights |cos θ_out|
     l: [f64; 3],
     c: [f64; 3],
@@ -115,6 +135,98 @@ pub fn eval(q: &Query, levels: u32) -> f64 {
     eval_with(q, levels).0
 }
 
+/// Spread of the corners' |cos θ_out| above which a final triangle takes the intensity-linear
+/// model (module step 4).
+pub const LINEAR_SPREAD: f64 = 0.05;
+
+/// How a final triangle's E_T is formed (module step 4; the alternatives for the parameter studies of
+/// examples/adaptive_tune.rs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Model {
+    /// E_T = P_T·ΣI/(A·Σc) (the refinement's estimate; exact for a Lambertian luminaire).
+    Luminance,
+    /// I ≈ α + β·|cos θ_out| with G_T by the edge-midpoint rule (the default).
+    Linear,
+    /// The same with G_T exact (a solid angle and three logarithms per triangle).
+    LinearExact,
+}
+pub const MODEL: Model = Model::Linear;
+
+/// ∫ ds/r along a segment of length ℓ whose ends lie at rₐ, r_b from p:
+/// ln((rₐ + r_b + ℓ)/(rₐ + r_b − ℓ)) = 2·atanh(ℓ/(rₐ + r_b)).
+#[inline]
+fn inv_r_line(ra: f64, rb: f64, l: f64) -> f64 {
+    let s = ra + rb;
+    if !(s > 0.0) {
+        return 0.0;
+    }
+    2.0 * (l / s).min(1.0 - 1e-15).atanh()
+}
+
+/// G_T = ∫_T cos θ_in / r² dA exactly, over the plane triangle with corners t.x (wound
+/// counter-clockwise around the nadir `axis`), p at signed height h (Query::h). With w = x − p,
+/// cos θ_in/r² = n·w/r³ and w·axis = −h on the plane: the normal part is −sign(h)(n·axis)·Ω_T;
+/// the in-plane part of w/r³ is −∇(1/r), which Gauss's theorem on the plane turns into
+/// −Σ_e (n·ν_e)∫_e ds/r (ν_e the edge's outward normal in the plane).
+fn constant_intensity_kernel(t: &Tri, p: DVec3, n: DVec3, axis: DVec3, h: f64) -> f64 {
+    let om = super::geometry::solid_angle(t.x[0] - p, t.x[1] - p, t.x[2] - p);
+    let mut g = -h.signum() * n.dot(axis) * om;
+    for k in 0..3 {
+        let (a, b) = (t.x[k], t.x[(k + 1) % 3]);
+        let e = b - a;
+        let l = e.length();
+        if l > 0.0 {
+            g -= n.dot(e.cross(axis)) / l * inv_r_line(t.r[k], t.r[(k + 1) % 3], l);
+        }
+    }
+    g.max(0.0)
+}
+
+/// E_T of a final triangle (module step 4).
+fn final_estimate(t: &Tri, q: &Query, model: Model) -> f64 {
+    let cmax = t.c[0].max(t.c[1]).max(t.c[2]);
+    let cmin = t.c[0].min(t.c[1]).min(t.c[2]);
+    if model == Model::Luminance || !(cmax - cmin > LINEAR_SPREAD) {
+        return t.est;
+    }
+    // J = I/A at the corners, and the least-squares line J ≈ α + β·c through them
+    let j = [t.l[0] * t.c[0], t.l[1] * t.c[1], t.l[2] * t.c[2]];
+    let cb = (t.c[0] + t.c[1] + t.c[2]) / 3.0;
+    let jb = (j[0] + j[1] + j[2]) / 3.0;
+    let (mut var, mut cov) = (0.0, 0.0);
+    for k in 0..3 {
+        var += (t.c[k] - cb) * (t.c[k] - cb);
+        cov += (t.c[k] - cb) * (j[k] - jb);
+    }
+    let mut beta = cov / var;
+    let mut alpha = jb - beta * cb;
+    if !(alpha > 0.0) {
+        return t.est;
+    }
+    if beta < 0.0 {
+        beta = 0.0;
+        alpha = jb;
+    }
+    let psa = 0.5 * (t.t[0] + t.t[1] + t.t[2]).abs();
+    let g = if model == Model::LinearExact {
+        constant_intensity_kernel(t, q.p, q.n, q.lum.nadir, q.h)
+    } else {
+        // G_T/P_T = the cos θ_in-weighted mean of 1/c over T, by the edge midpoints
+        let (mut sk, mut skc) = (0.0, 0.0);
+        for k in 0..3 {
+            let um = (t.u[k] + t.u[(k + 1) % 3]).normalize_or_zero();
+            let kk = q.n.dot(um).max(0.0);
+            sk += kk;
+            skc += kk / um.dot(q.lum.nadir).abs().max(COS_OUT_MIN);
+        }
+        if !(sk > 0.0) {
+            return t.est;
+        }
+        psa * skc / sk
+    };
+    alpha * g + beta * psa
+}
+
 /// With a given budget (`levels` extra lookups per fan triangle); returns (E, profile lookups).
 pub fn eval_with(q: &Query, levels: u32) -> (f64, u32) {
     eval_params(q, levels, SPLIT_CONTRAST, SPLIT_REL_TOL, SPLIT_SPAN)
@@ -122,6 +234,11 @@ pub fn eval_with(q: &Query, levels: u32) -> (f64, u32) {
 
 /// With every parameter given (the examples' parameter studies).
 pub fn eval_params(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64) -> (f64, u32) {
+    eval_model(q, levels, contrast, rel_tol, span, MODEL)
+}
+
+/// With every parameter and the final triangles' model given.
+pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64, model: Model) -> (f64, u32) {
     let m = q.clipped.len();
     if m == 0 {
         return (0.0, 0);
@@ -139,13 +256,14 @@ pub fn eval_params(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f6
     };
     let dir = |x: DVec3| -> DVec3 { (x - q.p).normalize_or_zero() };
     let uq = dir(q.q);
+    let rq = (q.q - q.p).length();
     let (lq, cq) = if uq == DVec3::ZERO { (0.0, 0.0) } else { look(uq, &mut lookups) };
     // nodes: direction, (L, c), radial edge term q→vᵢ
-    let mut nodes: Vec<(DVec3, (f64, f64), (f64, f64))> = Vec::with_capacity(m);
+    let mut nodes: Vec<(DVec3, (f64, f64), (f64, f64), f64)> = Vec::with_capacity(m);
     for x in &q.clipped {
         let u = dir(*x);
         let lc = if *x == q.q { (lq, cq) } else if u == DVec3::ZERO { (0.0, 0.0) } else { look(u, &mut lookups) };
-        nodes.push((u, lc, edge_term(uq, u, n)));
+        nodes.push((u, lc, edge_term(uq, u, n), (*x - q.p).length()));
     }
     // the fan of geometry::fan: triangles (q, vᵢ, vᵢ₊₁) with positive area
     let scale = q.clipped.iter().map(|x| (*x - q.clipped[0]).length()).fold(0.0, f64::max);
@@ -161,6 +279,8 @@ pub fn eval_params(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f6
         let (bt, bth) = edge_term(a.0, b.0, n);
         let mut t = Tri {
             u: [uq, a.0, b.0],
+            x: [q.q, q.clipped[i], q.clipped[j]],
+            r: [rq, a.3, b.3],
             l: [lq, a.1.0, b.1.0],
             c: [cq, a.1.1, b.1.1],
             t: [a.2.0, bt, -b.2.0],
@@ -219,12 +339,16 @@ pub fn eval_params(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f6
         let (tmc, thmc) = edge_term(um, t.u[kc], n);
         let (half, hth) = (0.5 * t.t[ka], 0.5 * t.th[ka]);
         // (a, m, c): edges a→m, m→c, c→a; (m, b, c): edges m→b, b→c, c→m
-        let mut c1 = Tri { u: [t.u[ka], um, t.u[kc]], l: [t.l[ka], lm, t.l[kc]], c: [t.c[ka], cm, t.c[kc]], t: [half, tmc, t.t[kc]], th: [hth, thmc, t.th[kc]], est: 0.0, ind: 0.0 };
-        let mut c2 = Tri { u: [um, t.u[kb], t.u[kc]], l: [lm, t.l[kb], t.l[kc]], c: [cm, t.c[kb], t.c[kc]], t: [half, t.t[kb], -tmc], th: [hth, t.th[kb], thmc], est: 0.0, ind: 0.0 };
+        // the cut point on the plane: the angle bisector divides the edge as rₐ : r_b
+        let sr = t.r[ka] + t.r[kb];
+        let xm = t.x[ka] + (t.x[kb] - t.x[ka]) * if sr > 0.0 { t.r[ka] / sr } else { 0.5 };
+        let rm = (xm - q.p).length();
+        let mut c1 = Tri { u: [t.u[ka], um, t.u[kc]], x: [t.x[ka], xm, t.x[kc]], r: [t.r[ka], rm, t.r[kc]], l: [t.l[ka], lm, t.l[kc]], c: [t.c[ka], cm, t.c[kc]], t: [half, tmc, t.t[kc]], th: [hth, thmc, t.th[kc]], est: 0.0, ind: 0.0 };
+        let mut c2 = Tri { u: [um, t.u[kb], t.u[kc]], x: [xm, t.x[kb], t.x[kc]], r: [rm, t.r[kb], t.r[kc]], l: [lm, t.l[kb], t.l[kc]], c: [cm, t.c[kb], t.c[kc]], t: [half, t.t[kb], -tmc], th: [hth, t.th[kb], thmc], est: 0.0, ind: 0.0 };
         finish(&mut c1, prm);
         finish(&mut c2, prm);
         tris[bi] = c1;
         tris.push(c2);
     }
-    (tris.iter().map(|t| t.est).sum(), lookups)
+    (tris.iter().map(|t| final_estimate(t, q, model)).sum(), lookups)
 }

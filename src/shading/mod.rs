@@ -382,8 +382,8 @@ mod tests {
         assert!(Method::parse("mc:x").is_err());
         assert!(Method::parse("bogus").unwrap_err().contains("bogus"));
         assert_eq!(Method::all().len(), 12);
-        assert_eq!(Method::parse("cubature-adaptive").unwrap(), Method::CubatureAdaptive { levels: 1 });
-        assert_eq!(Method::parse("cubature-adaptive:2").unwrap().label(), "cubature-adaptive:2");
+        assert_eq!(Method::parse("cubature-adaptive").unwrap(), Method::CubatureAdaptive { levels: 2 });
+        assert_eq!(Method::parse("cubature-adaptive:1").unwrap().label(), "cubature-adaptive:1");
         assert_eq!(Method::parse("cubature-adaptive:2").unwrap().name(), "cubature-adaptive");
         assert!(Method::parse("cubature-adaptive:9").is_err());
         // auto:T, T in percent (0.1 to 50)
