@@ -26,7 +26,9 @@ mkdir -p public/embed web/embed/dist
 web/node_modules/.bin/esbuild web/src/embed/polylight-viewer.ts --bundle --format=esm --target=es2022 \
   --minify --legal-comments=none --outfile=public/embed/polylight-viewer.js --log-level=warning
 cp public/pkg/polylight_bg.wasm public/embed/polylight_bg.wasm
-cp public/embed/polylight-viewer.js public/embed/polylight_bg.wasm web/embed/dist/
+# the glossy methods' LTC table, fetched by the element next to its wasm on first use
+cp public/ltc/ggx.bin public/embed/ggx.bin
+cp public/embed/polylight-viewer.js public/embed/polylight_bg.wasm public/embed/ggx.bin web/embed/dist/
 ejs=$(gzip -9 -c public/embed/polylight-viewer.js | wc -c)
 echo "web/build.sh: public/embed/polylight-viewer.js $(stat -c %s public/embed/polylight-viewer.js) bytes ($ejs gzip -9)"
 # The built-in luminaires the page loads on start: every .ldt/.ies in public/luminaires.

@@ -4,7 +4,7 @@
 // JSON for the wasm `App` and shows what it draws.
 import { orbitDrag, orbitZoom, polarPath, formatLux, type Orbit } from '../logic.ts';
 import {
-  App, loadWasm, hasWebGpu, sharedDevice, fetchBytes, register, unregister, wake, setWasmUrl, loseSharedDevice,
+  App, loadWasm, hasWebGpu, sharedDevice, fetchBytes, register, unregister, wake, setWasmUrl, loseSharedDevice, ltcUrl, isGlossyMethod,
   polarSamplesOf, photometryInfo, colormapStops, softwareAdapter, type Drawable,
 } from './runtime.ts';
 import {
@@ -372,6 +372,17 @@ export class PolylightViewer extends HTMLElement implements Drawable {
     } catch (e) {
       this.showError('src', errText(e));
       return;
+    }
+    // a glossy method needs the LTC table first (its own fetch, once per page)
+    const wantMethod = (this.getAttribute('method') ?? '').trim();
+    if (isGlossyMethod(wantMethod) && !app.hasLtcTable()) {
+      try {
+        app.setLtcTable(await fetchBytes(ltcUrl()));
+      } catch (e) {
+        this.showError('attribute', `method="${wantMethod}" needs the LTC table: ${errText(e)}`);
+        return;
+      }
+      if (this.app !== app) return;
     }
     // the array, the camera, the method
     let scene;

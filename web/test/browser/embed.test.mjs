@@ -232,6 +232,11 @@ test('attributes change the view, reflect to properties and fire change events',
   // method
   await step(() => document.getElementById('v').setAttribute('method', 'point'));
   assert.equal(await page.evaluate(() => JSON.parse(document.getElementById('v').sceneJson()).method), 'point');
+  // a glossy method: the element fetches the LTC table (ggx.bin next to its wasm) and renders
+  await step(() => document.getElementById('v').setAttribute('method', 'cubature+ltc'));
+  assert.equal(await page.evaluate(() => JSON.parse(document.getElementById('v').sceneJson()).method), 'cubature+ltc');
+  assert.equal(await page.evaluate(() => document.getElementById('v').resolvedMethod), 'cubature+ltc');
+  assert.notEqual(await page.getAttribute('#v', 'data-state'), 'error');
   // room preset
   const shop = await step(() => document.getElementById('v').setAttribute('room', 'shop'));
   assert.deepEqual(await page.evaluate(() => JSON.parse(document.getElementById('v').sceneJson()).room.size), [10, 8, 3.5]);
@@ -437,6 +442,7 @@ test('the package: single-file script ≤ 30 kB gzip, no eval, self-contained; n
   assert.equal(pkg.exports['.'].types, './polylight-viewer.d.ts');
   const packed = JSON.parse(execFileSync('npm', ['pack', '--dry-run', '--json', '--loglevel=error'], { cwd: pkgDir, encoding: 'utf8' }));
   const files = packed[0].files.map((f) => f.path).sort();
-  assert.deepEqual(files, ['dist/polylight-viewer.js', 'dist/polylight_bg.wasm', 'package.json', 'polylight-viewer.d.ts']);
+  assert.deepEqual(files, ['dist/ggx.bin', 'dist/polylight-viewer.js', 'dist/polylight_bg.wasm', 'package.json', 'polylight-viewer.d.ts']);
+  assert.ok(readFileSync(join(pkgDir, 'dist', 'ggx.bin')).equals(readFileSync(join(ROOT, 'public', 'ltc', 'ggx.bin'))), 'dist/ggx.bin is not the LTC table');
   assert.ok(readFileSync(join(pkgDir, 'dist', 'polylight-viewer.js')).equals(readFileSync(js)), 'web/embed/dist is not the current build');
 });
