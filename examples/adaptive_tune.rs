@@ -214,7 +214,10 @@ fn variants() -> Vec<(String, F)> {
     for l in [0, 1, 2, 3, 4] {
         v.push((format!("lib:{l}"), Box::new(move |q| cubature_adaptive::eval_with(q, l))));
         for md in [cubature_adaptive::Model::Luminance, cubature_adaptive::Model::Linear, cubature_adaptive::Model::LinearExact] {
-            v.push((format!("{md:?}:{l}"), Box::new(move |q| cubature_adaptive::eval_model(q, l, cubature_adaptive::SPLIT_CONTRAST, cubature_adaptive::SPLIT_REL_TOL, cubature_adaptive::SPLIT_SPAN, md))));
+            let floors: Vec<f64> = std::env::var("FLOORS").ok().map(|f| f.split(',').map(|x| x.parse().unwrap()).collect()).unwrap_or(vec![cubature_adaptive::LINEAR_MIN_COS]);
+            for fl in floors {
+                v.push((format!("{md:?}:{l} f{fl}"), Box::new(move |q| cubature_adaptive::eval_model(q, l, cubature_adaptive::SPLIT_CONTRAST, cubature_adaptive::SPLIT_REL_TOL, cubature_adaptive::SPLIT_SPAN, md, fl))));
+            }
         }
     }
     for w in [W::Mean, W::CosOut, W::CosIn] {
@@ -255,6 +258,9 @@ struct Data {
     wl: Luminaire,
     wp: Vec<(DVec3, DVec3)>,
     wref: Vec<f64>,
+    /// the bench's light-plane set (LP=1 only) and its references
+    lp: Vec<(DVec3, DVec3)>,
+    lpref: Vec<f64>,
 }
 
 fn load() -> Vec<Data> {
@@ -296,7 +302,9 @@ fn load() -> Vec<Data> {
         };
         let j = |v: &[f64]| v.iter().map(|x| format!("{x:e}")).collect::<Vec<_>>().join(" ");
         lines += &format!("{name}\t{}\t{}\n", j(&nref), j(&wref));
-        out.push(Data { name: name.clone(), lum, near, nref, wl, wp, wref });
+        let lp = if std::env::var("LP").is_ok() { sets::light_plane_set(&lum) } else { Vec::new() };
+        let lpref = lp.iter().map(|(p, n)| shading::illuminance(Method::Reference, &lum, *p, *n)).collect();
+        out.push(Data { name: name.clone(), lum, near, nref, wl, wp, wref, lp, lpref });
     }
     let _ = std::fs::write(cache_path, lines);
     out
@@ -348,10 +356,15 @@ fn main() {
     let mut lk = vec![0.0; nv];
     let mut wmax = vec![(0.0f64, String::new()); nv];
     let mut wmiss = vec![0usize; nv];
+    let mut lpn = vec![0.0; nv];
     for (li, d) in data.iter().enumerate() {
         for (vi, (_, f)) in vs.iter().enumerate() {
             let (v, l) = pass(f, &d.lum, &d.near);
             nr[vi][li] = sets::errors(&v, &d.nref).nrmse;
+            if !d.lp.is_empty() {
+                let (v, _) = pass(f, &d.lum, &d.lp);
+                lpn[vi] += sets::errors(&v, &d.lpref).nrmse / data.len() as f64;
+            }
             lk[vi] += l as f64 / d.near.len() as f64 / data.len() as f64;
             let (w, _) = pass(f, &d.wl, &d.wp);
             let (a, r) = (w.iter().sum::<f64>(), d.wref.iter().sum::<f64>());
@@ -395,13 +408,13 @@ fn main() {
         v.sort_by(|a, b| a.partial_cmp(b).unwrap());
         v[v.len() / 2]
     };
-    println!("{:32} {:>9} {:>9} {:>9} {:>9} {:>8} {:>6}  worst Eavg", "variant", "NRMSE×", "medNR×", "time×", "lookups", "meanNR", "miss");
+    println!("{:32} {:>9} {:>9} {:>9} {:>9} {:>8} {:>6} {:>10}  worst Eavg", "variant", "NRMSE×", "medNR×", "time×", "lookups", "meanNR", "miss", "lightplane");
     for vi in 0..nv {
         let ratio = mean(&nr[vi]) / mean(&nr[0]);
         let med = median((0..data.len()).filter(|&l| nr[0][l] > 0.0).map(|l| nr[vi][l] / nr[0][l]).collect());
         let t = median((0..data.len()).map(|l| tm[vi][l] / tm[0][l]).collect());
         println!(
-            "{:32} {:9.3} {:9.3} {:9.2} {:9.1} {:8.4} {:6}  {:.2}% {}",
+            "{:32} {:9.3} {:9.3} {:9.2} {:9.1} {:8.4} {:6} {:10.4}  {:.2}% {}",
             vs[vi].0,
             ratio,
             med,
@@ -409,6 +422,7 @@ fn main() {
             lk[vi],
             mean(&nr[vi]),
             wmiss[vi],
+            lpn[vi],
             100.0 * wmax[vi].0,
             wmax[vi].1
         );

@@ -9,7 +9,8 @@
 // that triangle at the angular midpoint u_m = normalize(uₐ + u_b) of its edge with the largest
 // |Lₐ − L_b|·Θ; each half edge keeps half the cut edge's term and angle, the new edge u_m→u_c is
 // computed once for both halves, and the lookup at u_m is shared with a neighbour that cuts the same
-// edge. Then each final triangle whose corners' |cos θ_out| spread by more than 0.05 takes the
+// edge. Then each final triangle whose corners' |cos θ_out| spread by more than 0.05 (and are, with
+// its edge midpoints', all ≥ 0.05: towards the light plane's horizon 1/c is singular) takes the
 // least-squares line J = I/A ≈ α + β·c through its corners: where α > 0 (β clamped at 0),
 // E_T = α·G_T + β·P_T with G_T = ∫_T cos θ_in/cos θ_out dω ≈ P_T · Σ kₘ/cₘ / Σ kₘ over the edge
 // midpoints m (kₘ = max(n·uₘ, 0)) — exact for a Lambertian (α = 0) and nearly so for a constant
@@ -22,6 +23,7 @@ const CA_REL_TOL: f32 = 0.03;
 const CA_SPAN: f32 = 0.35;
 const CA_SMALL_CHORD: f32 = 0.02;
 const CA_LINEAR_SPREAD: f32 = 0.05;
+const CA_LINEAR_MIN_COS: f32 = 0.05;
 const CA_MAX_TRIS: u32 = 24u;
 const CA_MID_CACHE: u32 = 16u;
 
@@ -103,7 +105,7 @@ fn ca_finish(t0: CaTri, n: vec3f) -> CaTri {
 fn ca_final(t: CaTri, n: vec3f, nadir: vec3f) -> f32 {
     let cmax = max(t.w.x, max(t.w.y, t.w.z));
     let cmin = min(t.w.x, min(t.w.y, t.w.z));
-    if (!(cmax - cmin > CA_LINEAR_SPREAD)) {
+    if (!(cmax - cmin > CA_LINEAR_SPREAD) || !(cmin >= CA_LINEAR_MIN_COS)) {
         return t.est;
     }
     let j = t.l * t.w;
@@ -124,9 +126,9 @@ fn ca_final(t: CaTri, n: vec3f, nadir: vec3f) -> f32 {
     let m1 = ca_dir(vec3f(0.0), t.ub + t.uc);
     let m2 = ca_dir(vec3f(0.0), t.uc + t.ua);
     let k = vec3f(max(dot(n, m0), 0.0), max(dot(n, m1), 0.0), max(dot(n, m2), 0.0));
-    let c = max(abs(vec3f(dot(m0, nadir), dot(m1, nadir), dot(m2, nadir))), vec3f(CA_COS_OUT_MIN));
+    let c = abs(vec3f(dot(m0, nadir), dot(m1, nadir), dot(m2, nadir)));
     let sk = k.x + k.y + k.z;
-    if (!(sk > 0.0)) {
+    if (!(sk > 0.0) || !(min(c.x, min(c.y, c.z)) >= CA_LINEAR_MIN_COS)) {
         return t.est;
     }
     return (alpha * dot(k, 1.0 / c) / sk + beta) * psa;

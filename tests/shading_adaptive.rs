@@ -67,7 +67,7 @@ fn level_zero_is_dotout_and_the_budget_bounds_the_lookups() {
             // level 0 with the luminance model alone (no intensity-linear final triangles) is dot-out
             let d = shading::illuminance(Method::CubatureDotout, &lum, p, n);
             let q = Query::new(&lum, p, n).unwrap();
-            let (a0, _) = cubature_adaptive::eval_model(&q, 0, cubature_adaptive::SPLIT_CONTRAST, cubature_adaptive::SPLIT_REL_TOL, cubature_adaptive::SPLIT_SPAN, cubature_adaptive::Model::Luminance);
+            let (a0, _) = cubature_adaptive::eval_model(&q, 0, cubature_adaptive::SPLIT_CONTRAST, cubature_adaptive::SPLIT_REL_TOL, cubature_adaptive::SPLIT_SPAN, cubature_adaptive::Model::Luminance, 0.0);
             assert!((a0 - d).abs() <= 1e-9 * d.abs().max(1e-300), "{f}: level 0 {a0} vs dot-out {d}");
             let (_, l0) = cubature_adaptive::eval_with(&q, 0);
             // level 0: one lookup per node of the fan (q and the clipped vertices)
@@ -120,7 +120,7 @@ fn intensity_linear_model_for_a_constant_intensity() {
     for (p, n) in &pts {
         let r = shading::illuminance(Method::Reference, &lum, *p, *n);
         let q = Query::new(&lum, *p, *n).unwrap();
-        let ev = |m: ca::Model| ca::eval_model(&q, 2, ca::SPLIT_CONTRAST, ca::SPLIT_REL_TOL, ca::SPLIT_SPAN, m).0;
+        let ev = |m: ca::Model| ca::eval_model(&q, 2, ca::SPLIT_CONTRAST, ca::SPLIT_REL_TOL, ca::SPLIT_SPAN, m, ca::LINEAR_MIN_COS).0;
         let (lin, lum_model, exact) = (ev(ca::Model::Linear), ev(ca::Model::Luminance), ev(ca::Model::LinearExact));
         assert!(lin.is_finite() && lin >= 0.0 && exact.is_finite() && exact >= 0.0);
         se += (lin - r).powi(2);
@@ -156,5 +156,31 @@ fn default_keeps_the_work_plane_eavg_within_one_percent() {
         let e = (a - r).abs() / r;
         eprintln!("{}: work-plane Eavg error of cubature-adaptive {:.2} %", f.display(), 100.0 * e);
         assert!(e <= 0.01, "{}: cubature-adaptive Eavg off by {:.2} %", f.display(), 100.0 * e);
+    }
+}
+
+#[test]
+fn light_plane_stays_bounded() {
+    // Points on and within 1 mm of the light plane, normals facing it, in it and past it (the bench's
+    // light-plane set): the outer corners of the fan lie on the plane's horizon, where 1/cos θ_out is
+    // singular — the intensity-linear model must leave those triangles to the luminance model
+    // (LINEAR_MIN_COS). Without that floor the bench's mean NRMSE here was 1361 (dot-out: 5.0).
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut phs = vec![("constant intensity".to_string(), Arc::new(constant_intensity()))];
+    for f in ["synthetic_metres.ies", "eulumdat-luminance_sample_06.ldt", "bollard.ies"] {
+        phs.push((f.to_string(), Arc::new(Photometry::load(&root.join("tests/data").join(f)).expect(f))));
+    }
+    for (name, ph) in phs {
+        let lum = sets::posed(&ph);
+        let pts = sets::light_plane_set(&lum);
+        let refs: Vec<f64> = pts.iter().map(|(p, n)| shading::illuminance(Method::Reference, &lum, *p, *n)).collect();
+        let ev = |m: Method| -> f64 {
+            let v: Vec<f64> = pts.iter().map(|(p, n)| shading::illuminance(m, &lum, *p, *n)).collect();
+            assert!(v.iter().all(|x| x.is_finite() && *x >= 0.0), "{name}: {} not finite / negative", m.label());
+            sets::errors(&v, &refs).nrmse
+        };
+        let (d, a) = (ev(Method::CubatureDotout), ev(Method::parse("cubature-adaptive").unwrap()));
+        eprintln!("{name}: light-plane NRMSE dot-out {d:.3}, cubature-adaptive {a:.3}");
+        assert!(a <= 1.5 * d + 0.05, "{name}: cubature-adaptive {a} against dot-out {d} on the light plane");
     }
 }

@@ -242,4 +242,4 @@ pub fn run(args: &[String]) -> u8 {
 const HELP: &str = "each line: {\"photometry\": PATH, \"luminaire\": {\"position\": [x,y,z], \"nadir\": [0,0,-1], \"c0\": [1,0,0], \"polygon\": [[x,y,z],...]}, \"point\": [x,y,z], \"normal\": [x,y,z], \"methods\": [\"all\"]}
 optional: \"eye\": [x,y,z], \"material\": {\"albedo\": 0.5, \"roughness\": 0.3, \"specular\": 0.04} (roughness perceptual, GGX alpha = roughness^2)
 answer: {\"illuminance_lx\": {\"point\": lx, ...}[, \"luminance_cd_m2\": {\"point\": cd/m2, ..., \"cubature+ltc\": .., \"specular-reference\": ..}]} or {\"error\": \"...\"}
-methods: point structured mrp closest cubature-eq9 cubature cubature-dotout mc mc:N reference lambert all; glossy: cubature+ltc specular-reference";
+methods: point structured mrp closest cubature-eq9 cubature cubature-dotout mc mc:N reference lambert cubature-adaptive cubature-adaptive:N auto auto:T all; glossy: cubature+ltc specular-reference";

@@ -38,7 +38,10 @@
 //!    falls more slowly than cos θ_out towards grazing — for a constant I, L ∝ 1/c and
 //!    P_T·ΣI/(AΣc) = P_T·I/(A·c̄) < ∫ I/(A c) cos θ_in dω (Jensen); a 4 m × 2 m nearly isotropic
 //!    opening (synthetic_metres.ies) missed its work-plane Eavg by 5.7 %. So where the corners'
-//!    cᵢ spread by more than [`LINEAR_SPREAD`], fit the least-squares line Jᵢ ≈ α + β·cᵢ through the
+//!    cᵢ spread by more than [`LINEAR_SPREAD`] (and every cᵢ and cₘ below is at least
+//!    [`LINEAR_MIN_COS`]: without that floor, points within 1 mm of the light plane, whose outer
+//!    corners lie on its horizon, made the mean light-plane NRMSE of the bench 1361 instead of
+//!    0.96), fit the least-squares line Jᵢ ≈ α + β·cᵢ through the
 //!    corners (J = I/A) and, where α > 0 (β clamped at 0, then α = mean J), take
 //!    E_T = α·G_T + β·P_T with G_T = ∫_T cos θ_in/c dω, the illuminance kernel of a constant intensity.
 //!    G_T by the edge-midpoint rule G_T ≈ P_T·Σₘ kₘ/cₘ / Σₘ kₘ (uₘ the three edge midpoints,
@@ -138,6 +141,10 @@ pub fn eval(q: &Query, levels: u32) -> f64 {
 /// Spread of the corners' |cos θ_out| above which a final triangle takes the intensity-linear
 /// model (module step 4).
 pub const LINEAR_SPREAD: f64 = 0.05;
+/// Least |cos θ_out| at the corners and edge midpoints of a final triangle for the intensity-linear
+/// model with the edge-midpoint rule (module step 4): towards the light plane's horizon 1/c is
+/// singular, and three midpoints cannot integrate it (the exact kernel needs no floor).
+pub const LINEAR_MIN_COS: f64 = 0.05;
 
 /// How a final triangle's E_T is formed (module step 4; the alternatives for the parameter studies of
 /// examples/adaptive_tune.rs).
@@ -183,10 +190,10 @@ fn constant_intensity_kernel(t: &Tri, p: DVec3, n: DVec3, axis: DVec3, h: f64) -
 }
 
 /// E_T of a final triangle (module step 4).
-fn final_estimate(t: &Tri, q: &Query, model: Model) -> f64 {
+fn final_estimate(t: &Tri, q: &Query, model: Model, min_cos: f64) -> f64 {
     let cmax = t.c[0].max(t.c[1]).max(t.c[2]);
     let cmin = t.c[0].min(t.c[1]).min(t.c[2]);
-    if model == Model::Luminance || !(cmax - cmin > LINEAR_SPREAD) {
+    if model == Model::Luminance || !(cmax - cmin > LINEAR_SPREAD) || (model == Model::Linear && !(cmin >= min_cos)) {
         return t.est;
     }
     // J = I/A at the corners, and the least-squares line J ≈ α + β·c through them
@@ -216,8 +223,12 @@ fn final_estimate(t: &Tri, q: &Query, model: Model) -> f64 {
         for k in 0..3 {
             let um = (t.u[k] + t.u[(k + 1) % 3]).normalize_or_zero();
             let kk = q.n.dot(um).max(0.0);
+            let cm = um.dot(q.lum.nadir).abs();
+            if !(cm >= min_cos) {
+                return t.est;
+            }
             sk += kk;
-            skc += kk / um.dot(q.lum.nadir).abs().max(COS_OUT_MIN);
+            skc += kk / cm;
         }
         if !(sk > 0.0) {
             return t.est;
@@ -234,11 +245,11 @@ pub fn eval_with(q: &Query, levels: u32) -> (f64, u32) {
 
 /// With every parameter given (the examples' parameter studies).
 pub fn eval_params(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64) -> (f64, u32) {
-    eval_model(q, levels, contrast, rel_tol, span, MODEL)
+    eval_model(q, levels, contrast, rel_tol, span, MODEL, LINEAR_MIN_COS)
 }
 
 /// With every parameter and the final triangles' model given.
-pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64, model: Model) -> (f64, u32) {
+pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64, model: Model, min_cos: f64) -> (f64, u32) {
     let m = q.clipped.len();
     if m == 0 {
         return (0.0, 0);
@@ -350,5 +361,5 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
         tris[bi] = c1;
         tris.push(c2);
     }
-    (tris.iter().map(|t| final_estimate(t, q, model)).sum(), lookups)
+    (tris.iter().map(|t| final_estimate(t, q, model, min_cos)).sum(), lookups)
 }
