@@ -46,9 +46,9 @@
 //!    E_T = α·G_T + β·P_T with G_T = ∫_T cos θ_in/c dω, the illuminance kernel of a constant intensity.
 //!    G_T by the edge-midpoint rule G_T ≈ P_T·Σₘ kₘ/cₘ / Σₘ kₘ (uₘ the three edge midpoints,
 //!    kₘ = max(n·uₘ, 0), no lookups); exactly (Gauss's theorem on the plane, [`Model::LinearExact`])
-//!    it costs a solid angle and three logarithms per triangle: measured (`adaptive_tune`), NRMSE×
-//!    0.246 at 1.44× cubature's time (midpoint rule) against 0.227 at 1.59× (exact), against 0.264 at
-//!    1.33× before (the luminance model alone). α ≤ 0 (I falling faster than cos θ_out, a narrow
+//!    it costs a solid angle and three logarithms per triangle: measured (`adaptive_tune`, one level),
+//!    NRMSE× 0.237 at 1.40× cubature's time (midpoint rule) against 0.227 at 1.59× (exact), against
+//!    0.264 at 1.33× before (the luminance model alone). α ≤ 0 (I falling faster than cos θ_out, a narrow
 //!    beam) keeps L̄_T·P_T, which is then the line through the origin, so E_T is continuous there.
 //!    `cubature-adaptive:0` (no budget) is `cubature-dotout` with this model.
 //! For an angularly tiny triangle the edge sum loses digits to cancellation (each term is O(θ), the
@@ -89,10 +89,8 @@ pub const SMALL_CHORD: f64 = 0.02;
 
 #[derive(Clone, Copy, Default)]
 struct Tri {
-    /// corner directions (unit, from p), the corners on the light plane and their distances from p
+    /// corner directions (unit, from p)
     u: [DVec3; 3],
-    x: [DVec3; 3],
-    r: [f64; 3],
     /// corner luminances and their weights |cos θ_out|
     l: [f64; 3],
     c: [f64; 3],
@@ -170,20 +168,21 @@ fn inv_r_line(ra: f64, rb: f64, l: f64) -> f64 {
     2.0 * (l / s).min(1.0 - 1e-15).atanh()
 }
 
-/// G_T = ∫_T cos θ_in / r² dA exactly, over the plane triangle with corners t.x (wound
-/// counter-clockwise around the nadir `axis`), p at signed height h (Query::h). With w = x − p,
+/// G_T = ∫_T cos θ_in / r² dA exactly, over the plane triangle seen along t.u (wound
+/// counter-clockwise around the nadir `axis`; corner k at x = p + r·u, r = |h|/|u·axis|), p at signed
+/// height h (Query::h, |h| ≥ ε). With w = x − p,
 /// cos θ_in/r² = n·w/r³ and w·axis = −h on the plane: the normal part is −sign(h)(n·axis)·Ω_T;
 /// the in-plane part of w/r³ is −∇(1/r), which Gauss's theorem on the plane turns into
 /// −Σ_e (n·ν_e)∫_e ds/r (ν_e the edge's outward normal in the plane).
-fn constant_intensity_kernel(t: &Tri, p: DVec3, n: DVec3, axis: DVec3, h: f64) -> f64 {
-    let om = super::geometry::solid_angle(t.x[0] - p, t.x[1] - p, t.x[2] - p);
-    let mut g = -h.signum() * n.dot(axis) * om;
+fn constant_intensity_kernel(t: &Tri, n: DVec3, axis: DVec3, h: f64) -> f64 {
+    let r = t.u.map(|u| h.abs() / u.dot(axis).abs());
+    let w = [t.u[0] * r[0], t.u[1] * r[1], t.u[2] * r[2]];
+    let mut g = -h.signum() * n.dot(axis) * super::geometry::solid_angle(w[0], w[1], w[2]);
     for k in 0..3 {
-        let (a, b) = (t.x[k], t.x[(k + 1) % 3]);
-        let e = b - a;
+        let e = w[(k + 1) % 3] - w[k];
         let l = e.length();
-        if l > 0.0 {
-            g -= n.dot(e.cross(axis)) / l * inv_r_line(t.r[k], t.r[(k + 1) % 3], l);
+        if l > 0.0 && l.is_finite() {
+            g -= n.dot(e.cross(axis)) / l * inv_r_line(r[k], r[(k + 1) % 3], l);
         }
     }
     g.max(0.0)
@@ -216,7 +215,7 @@ fn final_estimate(t: &Tri, q: &Query, model: Model, min_cos: f64) -> f64 {
     }
     let psa = 0.5 * (t.t[0] + t.t[1] + t.t[2]).abs();
     let g = if model == Model::LinearExact {
-        constant_intensity_kernel(t, q.p, q.n, q.lum.nadir, q.h)
+        constant_intensity_kernel(t, q.n, q.lum.nadir, q.h)
     } else {
         // G_T/P_T = the cos θ_in-weighted mean of 1/c over T, by the edge midpoints
         let (mut sk, mut skc) = (0.0, 0.0);
@@ -267,14 +266,13 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
     };
     let dir = |x: DVec3| -> DVec3 { (x - q.p).normalize_or_zero() };
     let uq = dir(q.q);
-    let rq = (q.q - q.p).length();
     let (lq, cq) = if uq == DVec3::ZERO { (0.0, 0.0) } else { look(uq, &mut lookups) };
     // nodes: direction, (L, c), radial edge term q→vᵢ
-    let mut nodes: Vec<(DVec3, (f64, f64), (f64, f64), f64)> = Vec::with_capacity(m);
+    let mut nodes: Vec<(DVec3, (f64, f64), (f64, f64))> = Vec::with_capacity(m);
     for x in &q.clipped {
         let u = dir(*x);
         let lc = if *x == q.q { (lq, cq) } else if u == DVec3::ZERO { (0.0, 0.0) } else { look(u, &mut lookups) };
-        nodes.push((u, lc, edge_term(uq, u, n), (*x - q.p).length()));
+        nodes.push((u, lc, edge_term(uq, u, n)));
     }
     // the fan of geometry::fan: triangles (q, vᵢ, vᵢ₊₁) with positive area
     let scale = q.clipped.iter().map(|x| (*x - q.clipped[0]).length()).fold(0.0, f64::max);
@@ -290,8 +288,6 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
         let (bt, bth) = edge_term(a.0, b.0, n);
         let mut t = Tri {
             u: [uq, a.0, b.0],
-            x: [q.q, q.clipped[i], q.clipped[j]],
-            r: [rq, a.3, b.3],
             l: [lq, a.1.0, b.1.0],
             c: [cq, a.1.1, b.1.1],
             t: [a.2.0, bt, -b.2.0],
@@ -350,12 +346,8 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
         let (tmc, thmc) = edge_term(um, t.u[kc], n);
         let (half, hth) = (0.5 * t.t[ka], 0.5 * t.th[ka]);
         // (a, m, c): edges a→m, m→c, c→a; (m, b, c): edges m→b, b→c, c→m
-        // the cut point on the plane: the angle bisector divides the edge as rₐ : r_b
-        let sr = t.r[ka] + t.r[kb];
-        let xm = t.x[ka] + (t.x[kb] - t.x[ka]) * if sr > 0.0 { t.r[ka] / sr } else { 0.5 };
-        let rm = (xm - q.p).length();
-        let mut c1 = Tri { u: [t.u[ka], um, t.u[kc]], x: [t.x[ka], xm, t.x[kc]], r: [t.r[ka], rm, t.r[kc]], l: [t.l[ka], lm, t.l[kc]], c: [t.c[ka], cm, t.c[kc]], t: [half, tmc, t.t[kc]], th: [hth, thmc, t.th[kc]], est: 0.0, ind: 0.0 };
-        let mut c2 = Tri { u: [um, t.u[kb], t.u[kc]], x: [xm, t.x[kb], t.x[kc]], r: [rm, t.r[kb], t.r[kc]], l: [lm, t.l[kb], t.l[kc]], c: [cm, t.c[kb], t.c[kc]], t: [half, t.t[kb], -tmc], th: [hth, t.th[kb], thmc], est: 0.0, ind: 0.0 };
+        let mut c1 = Tri { u: [t.u[ka], um, t.u[kc]], l: [t.l[ka], lm, t.l[kc]], c: [t.c[ka], cm, t.c[kc]], t: [half, tmc, t.t[kc]], th: [hth, thmc, t.th[kc]], est: 0.0, ind: 0.0 };
+        let mut c2 = Tri { u: [um, t.u[kb], t.u[kc]], l: [lm, t.l[kb], t.l[kc]], c: [cm, t.c[kb], t.c[kc]], t: [half, t.t[kb], -tmc], th: [hth, t.th[kb], thmc], est: 0.0, ind: 0.0 };
         finish(&mut c1, prm);
         finish(&mut c2, prm);
         tris[bi] = c1;
