@@ -14,9 +14,10 @@
 // least-squares line J = I/A ≈ α + β·c through its corners: where α > 0 (β clamped at 0),
 // E_T = α·G_T + β·P_T with G_T = ∫_T cos θ_in/cos θ_out dω ≈ P_T · Σ kₘ/cₘ / Σ kₘ over the edge
 // midpoints m (kₘ = max(n·uₘ, 0)) — exact for a Lambertian (α = 0) and nearly so for a constant
-// intensity, whose L ∝ 1/cos θ_out the luminance model underrates. At most CA_MAX_TRIS triangles: 24 here, 64 in the CPU specification (MAX_TRIANGLES) — with
-// 64 lavapipe's shader compiler takes more than 15 minutes (42 s at 24, 84 s at 32, measured with
-// tests/gpu_adaptive_auto.rs); the two differ only where more than 24 triangles would be made.
+// intensity, whose L ∝ 1/cos θ_out the luminance model underrates. At most CA_MAX_TRIS triangles:
+// 24 here, 64 in the CPU specification (MAX_TRIANGLES) — with 64 lavapipe's shader compiler takes
+// more than 15 minutes (42 s at 24, 84 s at 32, measured with tests/gpu_adaptive_auto.rs); the two
+// differ only where more than 24 triangles would be made.
 const CA_COS_OUT_MIN: f32 = 1e-6;
 const CA_SPLIT: f32 = 0.1;
 const CA_REL_TOL: f32 = 0.03;
