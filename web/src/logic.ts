@@ -83,6 +83,11 @@ export function arrayPositions(size: [number, number, number], rows: number, col
   return out;
 }
 
+/** The glossy methods, which need the GGX LTC table (public/ltc/ggx.bin) before they can run. */
+export function isGlossyMethod(method: string): boolean {
+  return method === 'cubature+ltc' || method === 'specular-reference';
+}
+
 /** Lux as people read it: 3 significant figures, no exponent below 1e6. */
 export function formatLux(v: number): string {
   if (!Number.isFinite(v)) return '—';

@@ -2,7 +2,7 @@
 // No light is computed here; see src/web.rs for the API and docs/conventions.md for the frame.
 import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
-  isPhotometryFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
+  isPhotometryFile, isGlossyMethod, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel,
   type Orbit,
 } from './logic.ts';
@@ -935,11 +935,8 @@ let ltcLoading: Promise<void> | null = null;
 /** A method change waiting for the LTC table (the page is busy meanwhile). */
 let methodPending: Promise<void> | null = null;
 let ltcBytes: Uint8Array | null = null;
-function isGlossy(method: string): boolean {
-  return method === 'cubature+ltc' || method === 'specular-reference';
-}
 async function ensureLtc(method: string): Promise<void> {
-  if (!isGlossy(method) || !app || app.hasLtcTable()) return;
+  if (!isGlossyMethod(method) || !app || app.hasLtcTable()) return;
   ltcLoading ??= (ltcBytes ? Promise.resolve(ltcBytes) : fetchBytes('ltc/ggx.bin')).then((b) => {
     ltcBytes = b;
     app?.setLtcTable(b);

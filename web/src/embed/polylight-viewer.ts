@@ -2,9 +2,9 @@
 // the same wasm and wgpu renderer as the app (src/web.rs). Issue 8; docs/embedding.md documents every
 // attribute, event and part. Nothing here computes light: this file turns attributes into a scene
 // JSON for the wasm `App` and shows what it draws.
-import { orbitDrag, orbitZoom, polarPath, formatLux, type Orbit } from '../logic.ts';
+import { orbitDrag, orbitZoom, polarPath, formatLux, isGlossyMethod, type Orbit } from '../logic.ts';
 import {
-  App, loadWasm, hasWebGpu, sharedDevice, fetchBytes, register, unregister, wake, setWasmUrl, loseSharedDevice, ltcUrl, isGlossyMethod,
+  App, loadWasm, hasWebGpu, sharedDevice, fetchBytes, register, unregister, wake, setWasmUrl, loseSharedDevice, ltcUrl,
   polarSamplesOf, photometryInfo, colormapStops, softwareAdapter, type Drawable,
 } from './runtime.ts';
 import {

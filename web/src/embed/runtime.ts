@@ -18,13 +18,10 @@ export function defaultWasmUrl(): URL {
   return new URL('./polylight_bg.wasm', import.meta.url);
 }
 
-/** The GGX LTC table of the glossy methods (`cubature+ltc`, `specular-reference`): `ggx.bin` next to the
+/** The GGX LTC table of the glossy methods (logic.ts `isGlossyMethod`): `ggx.bin` next to the
  * wasm module (web/build.sh copies public/ltc/ggx.bin there), fetched once per page on first use. */
 export function ltcUrl(): string {
   return new URL('./ggx.bin', wasmUrl ?? defaultWasmUrl()).href;
-}
-export function isGlossyMethod(m: string): boolean {
-  return m === 'cubature+ltc' || m === 'specular-reference';
 }
 
 /** Instantiates the wasm once per page. */
