@@ -1,4 +1,5 @@
-//! Which tiers `auto` picks per room surface in the 24-luminaire office, per tolerance.
+//! Which tiers `auto` picks per room surface in the 24-luminaire office, per tolerance, and over the
+//! pixels of the bench's view of it (256 × 144, the GPU's G-buffer).
 //! cargo run --release --example auto_tiers
 use glam::DVec3;
 use polylight::bench::run::office24;
@@ -34,10 +35,35 @@ fn main() {
                     st.point += s.point;
                     st.gauss4 += s.gauss4;
                     st.near += s.near;
+                    st.clipped += s.clipped;
                 }
             }
             let px = (n * n) as f64;
-            println!("tol {tol} {name:8}: per pixel used {:.1} point {:.1} gauss4 {:.2} near {:.2}", st.used as f64 / px, st.point as f64 / px, st.gauss4 as f64 / px, st.near as f64 / px);
+            println!("tol {tol} {name:8}: per pixel used {:.1} point {:.1} gauss4 {:.2} near {:.2} clipped {:.2}", st.used as f64 / px, st.point as f64 / px, st.gauss4 as f64 / px, st.near as f64 / px, st.clipped as f64 / px);
         }
+    }
+    let (device, queue, _) = polylight::gpu::native::headless_device().unwrap();
+    let mut r = polylight::gpu::Renderer::new(device, queue, wgpu::TextureFormat::Rgba8Unorm);
+    r.resize(256, 144).unwrap();
+    r.set_scene(&sc).unwrap();
+    r.set_method(polylight::shading::Method::Point);
+    r.accumulate(1).unwrap();
+    let (pos, nrm) = pollster::block_on(r.read_gbuffer()).unwrap();
+    for tol in [0.01, 0.03, 0.1, 0.3, 0.5] {
+        let (mut st, mut px) = (auto::Stats::default(), 0usize);
+        for (p, n) in pos.iter().zip(&nrm) {
+            if p[3] < 0.0 {
+                continue;
+            }
+            let (_, s) = auto::illuminance_scene_tol(&lums, DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64), DVec3::new(n[0] as f64, n[1] as f64, n[2] as f64), tol);
+            px += 1;
+            st.used += s.used;
+            st.point += s.point;
+            st.gauss4 += s.gauss4;
+            st.near += s.near;
+            st.clipped += s.clipped;
+        }
+        let f = px as f64;
+        println!("tol {tol} view ({px} px): per pixel used {:.2} point {:.2} gauss4 {:.2} near {:.3} clipped {:.3}", st.used as f64 / f, st.point as f64 / f, st.gauss4 as f64 / f, st.near as f64 / f, st.clipped as f64 / f);
     }
 }

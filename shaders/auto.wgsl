@@ -3,9 +3,11 @@
 // a_i = tol·E/(e_i·√n) of its own value (n luminaires with e_i > 0: independent errors of tol·E/√n
 // add up to an RMS of tol·E), and gets the first tier whose measured k(τ) ≤ k = |p − c|/s for the
 // largest τ ≤ a_i: point (its pre-pass value), gauss4 (four nodes c ± αe₁ ± βe₂, weights ¼), else
-// cubature-adaptive with one level. e_i = 0 (centre below the horizon or no light towards p): the
-// near-field tier unless the bound dimming·I_max/(|p − c| − s)² (I_max towards p's side of the light
-// plane) is within the allowance tol·E/√n.
+// cubature-adaptive with one level. e_i = 0 (centre below the horizon or no light towards p): skipped
+// when the bound B = dimming·I_max/(|p − c| − s)² (I_max towards p's side of the light plane) is within
+// the allowance tol·E/√n; the clipped point (the polygon clipped by p's tangent plane as a point light
+// at its centroid with the share A_c/A) when the centre is behind p's horizon and the point's k(τ) ≤ k
+// for the τ of allowance/B; else the near-field tier.
 // Pre-pass culling: a luminaire whose bound is below AUTO_CULL of the sum so far is skipped.
 // The model per luminaire (Lum.auto_k[(side·3 + bin)·2 + tier], τ = 1, 3, 10, 30 %) is measured on the CPU
 // (shading::auto::measure_model). Composition (src/gpu/shaders.rs): point.wgsl and
@@ -15,10 +17,10 @@
 // Execution: three passes per band of rows and group of ≤ 32 luminaires (src/gpu/mod.rs,
 // `Renderer::dispatch_auto`), not one kernel with a branch per tier. `auto_classify` (per pixel)
 // runs the pre-pass, adds the point-tier luminaires' e_i to the accumulator and appends the pixel,
-// with a bit mask of its luminaires per tier, to the gauss4 list and the near-field list;
-// `auto_args` turns the lists' lengths into indirect dispatch sizes; `auto_gauss` and `auto_near`
-// (one invocation per listed pixel, so one writer per pixel per pass) evaluate only the listed
-// luminaires. Why: a SIMD software rasteriser (lavapipe's gallivm; SwiftShader is built alike, not measured) executes both sides
+// with a bit mask of its luminaires per tier, to the gauss4, clipped-point and near-field lists;
+// `auto_args` turns the lists' lengths into indirect dispatch sizes; `auto_gauss`, `auto_clipped` and
+// `auto_near` (one invocation per listed pixel, so one writer per pixel per pass) evaluate only the
+// listed luminaires. Why: a SIMD software rasteriser (lavapipe's gallivm; SwiftShader is built alike, not measured) executes both sides
 // of every branch under a lane mask, so in one kernel every pixel paid for gauss4 and the adaptive
 // cubature even where no luminaire needed them — measured on lavapipe, office-24 at 256×144 with
 // every tier forced to point: 751 ms against `point`'s 74 ms, 186 ms with the gauss4 and
@@ -27,24 +29,34 @@
 const AUTO_CULL: f32 = 2e-4;
 // AUTO_TOL: the tolerance (0.01 for `auto`, T/100 for `auto:T`), a constant of the composition.
 
-// The bound dimming·I_max/(|p − c| − s)² with I_max towards p's side of the light plane
-// (shading::auto::bound); 3e38 closer than the diameter.
-fn auto_bound(li: u32, p: vec3f, dim: f32) -> f32 {
-    let h = dot(p - lums[li].pos.xyz, lums[li].nadir.xyz);
+// The bound dimming·I_max·min(1, h/d)/d², d = |p − c| − R − ε, h = n·(c − p) + R·|n_⊥| + ε, with
+// I_max towards p's side of the light plane and R the circumradius (gauss_u.w)
+// (shading::auto::bound); 3e38 closer than R, 0 when the polygon is behind p's tangent plane.
+fn auto_bound(li: u32, p: vec3f, n: vec3f, dim: f32) -> f32 {
+    let nadir = lums[li].nadir.xyz;
+    let hp = dot(p - lums[li].pos.xyz, nadir);
     var imax = max(lums[li].c0.w, lums[li].c90.w);
-    if (h > 0.0) {
+    if (hp > 0.0) {
         imax = lums[li].c0.w;
-    } else if (h < 0.0) {
+    } else if (hp < 0.0) {
         imax = lums[li].c90.w;
     }
     if (!(imax > 0.0)) {
         return 0.0;
     }
-    let dd = length(p - lums[li].centroid.xyz) - lums[li].extra.z;
+    let c = lums[li].centroid.xyz;
+    let r = lums[li].gauss_u.w;
+    let eps = lums[li].centroid.w;
+    let nu = n / max(length(n), 1e-30);
+    let h = dot(nu, c - p) + r * length(nu - nadir * dot(nu, nadir)) + eps;
+    if (!(h > 0.0)) {
+        return 0.0;
+    }
+    let dd = length(p - c) - r - eps;
     if (dd <= 0.0) {
         return 3.0e38;
     }
-    return dim * imax / (dd * dd);
+    return dim * imax * min(1.0, h / dd) / (dd * dd);
 }
 
 // A luminaire's point estimate (dimming included) or −1 when culled against `sum`.
@@ -53,7 +65,7 @@ fn auto_point(li: u32, p: vec3f, n: vec3f, sum: f32) -> f32 {
     if (!(dim > 0.0)) {
         return -1.0;
     }
-    if (sum > 0.0 && auto_bound(li, p, dim) < AUTO_CULL * sum) {
+    if (sum > 0.0 && auto_bound(li, p, n, dim) < AUTO_CULL * sum) {
         return -1.0;
     }
     var r = 0u;
@@ -77,6 +89,29 @@ fn auto_gauss4(li: u32, p: vec3f, n: vec3f) -> f32 {
     let v = lums[li].gauss_v.xyz;
     return point_light_at(li, g.xyz, nu, c + u + v, 0.25) + point_light_at(li, g.xyz, nu, c + u - v, 0.25)
         + point_light_at(li, g.xyz, nu, c - u + v, 0.25) + point_light_at(li, g.xyz, nu, c - u - v, 0.25);
+}
+
+// The clipped point (shading::auto::clipped_point): the polygon clipped by p's tangent plane, of area
+// A_c and centroid c_c (fan from its first vertex), as a point light at c_c with the share A_c/A.
+fn auto_clipped_point(li: u32, p: vec3f, n: vec3f) -> f32 {
+    let qy = make_query(li, p, n);
+    let area = lums[li].nadir.w;
+    if (!qy.valid || qy.nclip < 3u || !(area > 0.0)) {
+        return 0.0;
+    }
+    let nadir = lums[li].nadir.xyz;
+    let o = clip[0];
+    var c = vec3f(0.0);
+    var w = 0.0;
+    for (var i = 1u; i + 1u < qy.nclip; i = i + 1u) {
+        let a = 0.5 * dot(cross(clip[i] - o, clip[i + 1u] - o), nadir);
+        c = c + (o + clip[i] + clip[i + 1u]) * (a / 3.0);
+        w = w + a;
+    }
+    if (!(abs(w) > 0.0)) {
+        return 0.0;
+    }
+    return point_light(li, qy, c / w, min(abs(w) / area, 1.0));
 }
 
 // The tier (0 point, 1 gauss4, 2 near field) for an allowed relative error a (shading::auto::tier).
@@ -117,19 +152,21 @@ fn auto_tier(li: u32, p: vec3f, a: f32) -> u32 {
     return 2u;
 }
 
-// The work lists of one band and luminaire group: n1, n2 the lengths of the gauss4 and near-field
-// lists; items[0, cap) the gauss4 list, items[cap, 2·cap) the near-field list (cap = half the array),
-// each item (pixel index, bit mask of the group's luminaires in that tier).
+// The work lists of one band and luminaire group: n1, n2, n3 the lengths of the gauss4, near-field
+// and clipped-point lists; items[0, cap) the gauss4 list, items[cap, 2·cap) the near-field list,
+// items[2·cap, 3·cap) the clipped-point list (cap = a third of the array), each item (pixel index,
+// bit mask of the group's luminaires in that tier).
 struct AutoWork {
     n1: atomic<u32>,
     n2: atomic<u32>,
+    n3: atomic<u32>,
     pad0: u32,
-    pad1: u32,
     items: array<vec2u>,
 };
 @group(0) @binding(7) var<storage, read_write> auto_work: AutoWork;
-// Indirect dispatch sizes: [0..3) the gauss4 pass, [4..7) the near-field pass.
-@group(0) @binding(8) var<storage, read_write> auto_args: array<u32, 8>;
+// Indirect dispatch sizes: [0..3) the gauss4 pass, [4..7) the near-field pass, [8..11) the
+// clipped-point pass.
+@group(0) @binding(8) var<storage, read_write> auto_args: array<u32, 12>;
 
 const AUTO_GROUP: u32 = 32u;
 // The pre-pass values e_i of the group's luminaires (−1: culled), per invocation of the 8×8
@@ -165,17 +202,32 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
     var acc = 0.0;
     var m1 = 0u;
     var m2 = 0u;
+    var m3 = 0u;
     for (var i = l0; i < l1; i = i + 1u) {
         let ei = auto_e[lix * AUTO_GROUP + (i - l0)];
         let dim = lums[i].pos.w;
         if (ei < 0.0 || !(dim > 0.0)) {
             continue;
         }
-        var tier = 0u;
+        // one auto_tier call for both cases (shading::auto::tier, tier_unlit): the relative allowance
+        // is allow/e_i for a lit centre, allow/B for an unlit one
+        var b = 0.0;
+        var a = 0.0;
         if (ei > 0.0) {
-            tier = auto_tier(i, p, allow / ei);
-        } else if (auto_bound(i, p, dim) > allow) {
-            tier = 2u;
+            a = allow / ei;
+        } else {
+            b = auto_bound(i, p, n, dim);
+            a = allow / max(b, 1e-30);
+        }
+        var tier = auto_tier(i, p, a);
+        if (!(ei > 0.0)) {
+            if (b <= allow) {
+                tier = 0u;
+            } else if (tier == 0u && b < 3.0e38 && dot(n, lums[i].pos.xyz - p) <= 0.0) {
+                tier = 3u;
+            } else {
+                tier = 2u;
+            }
         }
         let bit = 1u << (i - l0);
         if (tier == 0u) {
@@ -185,12 +237,14 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
             }
         } else if (tier == 1u) {
             m1 = m1 | bit;
+        } else if (tier == 3u) {
+            m3 = m3 | bit;
         } else {
             m2 = m2 | bit;
         }
     }
     accum[idx] = accum[idx] + acc;
-    let cap = arrayLength(&auto_work.items) / 2u;
+    let cap = arrayLength(&auto_work.items) / 3u;
     if (m1 != 0u) {
         let k = atomicAdd(&auto_work.n1, 1u);
         if (k < cap) {
@@ -203,29 +257,43 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
             auto_work.items[cap + k] = vec2u(idx, m2);
         }
     }
+    if (m3 != 0u) {
+        let k = atomicAdd(&auto_work.n3, 1u);
+        if (k < cap) {
+            auto_work.items[2u * cap + k] = vec2u(idx, m3);
+        }
+    }
 }
 
 // The lists' lengths as workgroup counts of the two list passes (64 items a workgroup).
 @compute @workgroup_size(1)
 fn auto_dispatch_args() {
-    let cap = arrayLength(&auto_work.items) / 2u;
+    let cap = arrayLength(&auto_work.items) / 3u;
     auto_args[0] = (min(atomicLoad(&auto_work.n1), cap) + 63u) / 64u;
     auto_args[1] = 1u;
     auto_args[2] = 1u;
     auto_args[4] = (min(atomicLoad(&auto_work.n2), cap) + 63u) / 64u;
     auto_args[5] = 1u;
     auto_args[6] = 1u;
+    auto_args[8] = (min(atomicLoad(&auto_work.n3), cap) + 63u) / 64u;
+    auto_args[9] = 1u;
+    auto_args[10] = 1u;
 }
 
-// Item k of a list (tier 1 gauss4, 2 near field): (pixel index, luminaire mask); mask 0 past its end.
+// Item k of a list (tier 1 gauss4, 2 near field, 3 clipped point): (pixel index, luminaire mask);
+// mask 0 past its end.
 fn auto_item(k: u32, tier: u32) -> vec2u {
-    let cap = arrayLength(&auto_work.items) / 2u;
+    let cap = arrayLength(&auto_work.items) / 3u;
     if (tier == 1u) {
         if (k < min(atomicLoad(&auto_work.n1), cap)) {
             return auto_work.items[k];
         }
-    } else if (k < min(atomicLoad(&auto_work.n2), cap)) {
-        return auto_work.items[cap + k];
+    } else if (tier == 2u) {
+        if (k < min(atomicLoad(&auto_work.n2), cap)) {
+            return auto_work.items[cap + k];
+        }
+    } else if (k < min(atomicLoad(&auto_work.n3), cap)) {
+        return auto_work.items[2u * cap + k];
     }
     return vec2u(0u, 0u);
 }
@@ -243,6 +311,27 @@ fn auto_gauss(@builtin(global_invocation_id) gid: vec3u) {
         let li = frame.lrange.x + firstTrailingBit(m);
         m = m & (m - 1u);
         let v = auto_gauss4(li, p, n);
+        if (v > 0.0 && v < 3.0e38) {
+            acc = acc + v * lums[li].pos.w;
+        }
+    }
+    if (it.y != 0u) {
+        accum[it.x] = accum[it.x] + acc;
+    }
+}
+
+// The listed pixel's clipped-point luminaires, as auto_gauss.
+@compute @workgroup_size(64)
+fn auto_clipped(@builtin(global_invocation_id) gid: vec3u) {
+    let it = auto_item(gid.x, 3u);
+    let p = gbuf_pos[it.x].xyz;
+    let n = gbuf_nrm[it.x].xyz;
+    var m = it.y;
+    var acc = 0.0;
+    while (m != 0u) {
+        let li = frame.lrange.x + firstTrailingBit(m);
+        m = m & (m - 1u);
+        let v = auto_clipped_point(li, p, n);
         if (v > 0.0 && v < 3.0e38) {
             acc = acc + v * lums[li].pos.w;
         }

@@ -24,7 +24,7 @@ struct Lum {
     info: vec4u,   // layer, nc (C planes), ng (γ samples), polygon vertex count
     extra: vec4f,  // x: last γ (degrees), y: max intensity (cd), z: polygon diameter (m), w: 1 if a rectangle
     centroid: vec4f, // area centroid of the polygon; w = light-plane guard ε (shading::plane_eps)
-    gauss_u: vec4f,  // auto's gauss4 node offsets α e₁, β e₂ (shading::auto::gauss_axes)
+    gauss_u: vec4f,  // auto's gauss4 node offsets α e₁, β e₂ (shading::auto::gauss_axes); gauss_u.w = circumradius (auto_bound)
     gauss_v: vec4f,
     auto_k: array<vec4f, 12>, // auto's model: [(side·3 + bin)·2 + tier] = k(τ), τ = 1, 3, 10, 30 % (shading::auto::Model)
     verts: array<vec4f, 32>, // world polygon, convex, planar

@@ -164,3 +164,61 @@ fn auto_in_luminaire_groups_and_bands_matches_cpu() {
         assert!(flips * 200 <= n && worst <= 0.03, "{name}: {flips} of {n} pixels over {TOL}, worst {worst}");
     }
 }
+
+/// The standard office with 12 of its 1.2 m rectangular luminaires in a 3 × 4 grid: the desk and
+/// its sides see luminaires whose centre is behind their plane, so `auto` uses its
+/// clipped-point tier there (counted on the CPU at the pixels), and the GPU's clipped-point pass
+/// matches the CPU. (Not the bench's `office-24` itself: its 16-gon luminaires meet the near-field
+/// tier's GPU limit of 24 triangles — cubature_adaptive::GPU_MAX_TRIANGLES, 64 on the CPU — and its
+/// grid puts 1.2 m luminaires through the walls; at both `cubature-adaptive`'s twins differ by a few %
+/// on some pixels of the ceiling and the walls.)
+#[test]
+fn auto_clipped_point_matches_cpu_in_the_24_luminaire_office() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut s = Scene::load(&root.join("public/scenes/office.json")).unwrap();
+    let src = s.luminaires[0].clone();
+    assert_eq!(src.luminaire.polygon.len(), 4);
+    s.luminaires = (0..12)
+        .map(|i| {
+            let pos = glam::DVec3::new(1.0 + 2.0 * (i % 3) as f64, 0.5 + (i / 3) as f64, 2.7);
+            let l = polylight::luminaire::Luminaire::new(src.luminaire.photometry.clone(), pos, glam::DVec3::NEG_Z, glam::DVec3::X, None, 16).unwrap();
+            polylight::scene::SceneLuminaire { luminaire: l, ..src.clone() }
+        })
+        .collect();
+    // looking at the desk's front (y = 1.4, the luminaires of the row y = 1.5 just behind its plane)
+    // and its side x = 3.8
+    s.camera.position = glam::DVec3::new(5.6, 0.2, 1.3);
+    s.camera.target = glam::DVec3::new(3.0, 1.6, 0.4);
+    let lums: Vec<_> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+    for name in ["auto", "auto:10"] {
+        let m = Method::parse(name).unwrap();
+        let Method::Auto { tol_permille } = m else { panic!("{name}") };
+        let tol = tol_permille as f64 * 1e-3;
+        let mut r = renderer();
+        r.resize(96, 72).unwrap();
+        r.set_scene(&s).unwrap();
+        r.set_method(m);
+        r.accumulate(1).unwrap();
+        let e = pollster::block_on(r.read_illuminance()).unwrap();
+        let (gp, gn) = pollster::block_on(r.read_gbuffer()).unwrap();
+        // the pixels whose CPU budget uses the clipped point, and the GPU's value there
+        let (mut n, mut worst, mut used) = (0, 0.0f64, 0);
+        for i in 0..e.len() {
+            assert!(e[i].is_finite() && e[i] >= 0.0, "{name}: pixel {i} is {}", e[i]);
+            if gp[i][3] < 0.0 {
+                continue;
+            }
+            let (cpu, st) = auto::illuminance_scene_tol(&lums, d3(gp[i]), d3(gn[i]), tol);
+            if st.clipped == 0 || !(cpu > 0.0) {
+                continue;
+            }
+            n += 1;
+            used += st.clipped;
+            worst = worst.max((e[i] as f64 - cpu).abs() / cpu);
+        }
+        eprintln!("{name}: clipped point at {n} pixels ({used} luminaire-pixels), GPU against CPU worst {worst:.2e}");
+        assert!(n > 30, "{name}: the clipped point was used at only {n} pixels");
+        assert!(worst <= TOL, "{name}: GPU against CPU at the clipped-point pixels: worst {worst}");
+    }
+}
+

@@ -91,3 +91,101 @@ fn a_looser_tolerance_never_refines_more() {
         }
     }
 }
+
+/// Poses around the office's two luminaires: points at 0.3 to 8 diameters from the centroid in
+/// every direction, normals in every direction (a deterministic xorshift sequence).
+fn poses(lum: &Luminaire, count: usize, mut f: impl FnMut(DVec3, DVec3)) {
+    let mut x = 0x9e3779b97f4a7c15u64;
+    let mut rnd = move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let s = lum.diameter();
+    for _ in 0..count {
+        let mut unit = || loop {
+            let v = DVec3::new(2.0 * rnd() - 1.0, 2.0 * rnd() - 1.0, 2.0 * rnd() - 1.0);
+            if v.length() > 0.1 && v.length() < 1.0 {
+                break v.normalize();
+            }
+        };
+        let (d, n) = (unit(), unit());
+        let k = 0.3 * (8.0f64 / 0.3).powf(rnd());
+        f(lum.centroid() + d * (k * s), n);
+    }
+}
+
+#[test]
+fn the_bound_holds_everywhere() {
+    // B = dimming·I_max·min(1, h/d)/d² (auto::bound) must never be below the true illuminance: it
+    // decides culling and the skipped unlit luminaires. Random poses, the tight cases included
+    // (polygons partly behind the tangent plane, points just off the light plane).
+    let s = office();
+    let (mut zero, mut finite) = (0, 0);
+    for l in [&s.luminaires[0].luminaire, &s.luminaires[2].luminaire] {
+        poses(l, 600, |p, n| {
+            let b = auto::bound(l, 0.7, p, n);
+            let r = 0.7 * shading::illuminance(Method::Reference, l, p, n);
+            assert!(r <= b * (1.0 + 1e-3) + 1e-12, "{p} {n}: reference {r} above the bound {b}");
+            if b == 0.0 {
+                zero += 1;
+            } else if b.is_finite() {
+                finite += 1;
+            }
+        });
+    }
+    eprintln!("bound: {zero} poses bounded by 0, {finite} finite");
+    assert!(zero > 50 && finite > 300, "{zero} zero, {finite} finite bounds: the poses miss the cases");
+}
+
+#[test]
+fn the_clipped_point_stays_within_its_allowance() {
+    // A luminaire whose centre is behind p's horizon while part of its polygon is in front: where
+    // auto::tier_unlit picks the clipped point for an allowance, its error against `reference` must be
+    // within that allowance. Allowances of 1 to 30 % of the bound, at poses of the office luminaires
+    // whose centre lies just behind the tangent plane (the centre's elevation above it 0 to −30 % of
+    // the diameter over the distance).
+    let s = office();
+    let (mut chosen, mut near, mut worst) = (0, 0, 0.0f64);
+    for l in [&s.luminaires[0].luminaire, &s.luminaires[2].luminaire] {
+        let c = l.centroid();
+        let sz = l.diameter();
+        poses(l, 400, |p, any| {
+            if (p - c).dot(l.nadir) < 0.05 * sz {
+                return; // keep to the lit side, off the light plane
+            }
+            let to_c = (c - p).normalize();
+            let perp = to_c.cross(any);
+            if !(perp.length() > 1e-3) {
+                return;
+            }
+            let behind = -0.3 * sz / (p - c).length() * any.x.abs();
+            let n = (to_c * behind + perp.normalize() * (1.0 - behind * behind).sqrt()).normalize();
+            let Some(q) = Query::new(l, p, n) else { return };
+            if q.clipped.len() < 3 {
+                return;
+            }
+            let b = auto::bound(l, 1.0, p, n);
+            if !b.is_finite() {
+                return; // closer than the circumradius: no allowance relative to the bound
+            }
+            let r = shading::illuminance(Method::Reference, l, p, n);
+            let e = auto::clipped_point(&q);
+            assert!(e.is_finite() && e >= 0.0);
+            for frac in [0.01, 0.03, 0.1, 0.3] {
+                match auto::tier_unlit(l, 1.0, p, n, frac * b) {
+                    auto::Tier::Clipped => {
+                        chosen += 1;
+                        worst = worst.max((e - r).abs() / (frac * b));
+                        assert!((e - r).abs() <= frac * b, "{p} {n}: clipped {e} vs reference {r}, allowance {}", frac * b);
+                    }
+                    auto::Tier::Near => near += 1,
+                    t => panic!("{p} {n}: {t:?} for an unlit centre whose bound {b} exceeds the allowance"),
+                }
+            }
+        });
+    }
+    eprintln!("clipped point chosen {chosen} times (near field {near}); worst error / allowance {worst:.3}");
+    assert!(chosen > 200 && near > 20, "chosen {chosen}, near {near}: the poses miss the cases");
+}

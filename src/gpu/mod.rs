@@ -162,7 +162,7 @@ pub struct Renderer {
     gloss_bgl: wgpu::BindGroupLayout,
     gloss_layout: wgpu::PipelineLayout,
     /// `auto`'s layout (illum's 0–6 + its work lists 7 and indirect sizes 8; shaders/auto.wgsl), the
-    /// lists (header + 2 × `auto_cap` items of 8 bytes) and the indirect dispatch sizes.
+    /// lists (header + 3 × `auto_cap` items of 8 bytes) and the indirect dispatch sizes.
     auto_bgl: wgpu::BindGroupLayout,
     auto_layout: wgpu::PipelineLayout,
     auto_work: wgpu::Buffer,
@@ -256,11 +256,11 @@ impl Renderer {
         let auto_work = Self::make_auto_work(&device, 1);
         let auto_args = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("auto indirect sizes"),
-            size: 32,
+            size: 48,
             usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::INDIRECT,
             mapped_at_creation: false,
         });
-        let auto_args_spare = device.create_buffer(&wgpu::BufferDescriptor { label: Some("auto indirect sizes (spare)"), size: 32, usage: wgpu::BufferUsages::STORAGE, mapped_at_creation: false });
+        let auto_args_spare = device.create_buffer(&wgpu::BufferDescriptor { label: Some("auto indirect sizes (spare)"), size: 48, usage: wgpu::BufferUsages::STORAGE, mapped_at_creation: false });
         let gbuf_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("gbuffer"),
             entries: &[uniform_entry(0, cs), storage_entry(1, cs, true), storage_entry(2, cs, false), storage_entry(3, cs, false)],
@@ -389,7 +389,7 @@ impl Renderer {
     /// `auto`'s work lists for `cap` pixels per dispatch (shaders/auto.wgsl `AutoWork`).
     fn make_auto_work(device: &wgpu::Device, cap: u32) -> wgpu::Buffer {
         let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
-        device.create_buffer(&wgpu::BufferDescriptor { label: Some("auto work lists"), size: 16 + 16 * cap as u64, usage, mapped_at_creation: false })
+        device.create_buffer(&wgpu::BufferDescriptor { label: Some("auto work lists"), size: 16 + 24 * cap as u64, usage, mapped_at_creation: false })
     }
 
     fn make_pixel_buffers(device: &wgpu::Device, w: u32, h: u32) -> (wgpu::Buffer, wgpu::Buffer, wgpu::Buffer, wgpu::Buffer) {
@@ -594,7 +594,7 @@ impl Renderer {
     fn fill_auto(&mut self) {
         for (u, l) in self.lum_data.iter_mut().zip(&self.lum_src) {
             let (a, b) = crate::shading::auto::gauss_axes(l);
-            u.gauss_u = v4(a, 0.0);
+            u.gauss_u = v4(a, crate::shading::auto::circumradius(l) as f32);
             u.gauss_v = v4(b, 0.0);
             let m = crate::shading::auto::model(l);
             for side in 0..2 {
@@ -689,7 +689,7 @@ impl Renderer {
             let src = shaders::compose(m)?;
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
             // key → auto_classify; the other entry points under "key/entry"
-            for entry in ["auto_dispatch_args", "auto_gauss", "auto_near", "auto_classify"] {
+            for entry in ["auto_dispatch_args", "auto_gauss", "auto_clipped", "auto_near", "auto_classify"] {
                 let label = format!("{key}/{entry}");
                 let p = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                     label: Some(&label),
@@ -885,7 +885,7 @@ impl Renderer {
 
     /// `auto`'s passes of one band and luminaire group (shaders/auto.wgsl, its execution note): clear
     /// the lists, classify every pixel (the point tier accumulated), turn the lists' lengths into
-    /// indirect sizes, then gauss4 and the near field over their lists only. The pass timer's start is
+    /// indirect sizes, then gauss4, the clipped point and the near field over their lists only. The pass timer's start is
     /// in the first band's classify pass, its end in the last band's near-field pass.
     /// `bg_lists` binds a spare buffer in place of the indirect sizes.
     fn encode_auto(&self, key: &str, enc: &mut wgpu::CommandEncoder, bg: &wgpu::BindGroup, bg_lists: &wgpu::BindGroup, rows: u32, first: bool, last: bool) {
@@ -910,8 +910,9 @@ impl Renderer {
             pass.set_bind_group(0, bg, &[]);
             pass.dispatch_workgroups(1, 1, 1);
         }
-        for (entry, offset, label) in [("auto_gauss", 0u64, "auto gauss4"), ("auto_near", 16, "auto near field")] {
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(label), timestamp_writes: tw(false, last && offset == 16) });
+        for (entry, offset, label) in [("auto_gauss", 0u64, "auto gauss4"), ("auto_clipped", 32, "auto clipped point"), ("auto_near", 16, "auto near field")] {
+            if std::env::var("SKIP").map(|s| s.contains(entry)).unwrap_or(false) { continue; }
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(label), timestamp_writes: tw(false, last && entry == "auto_near") });
             pass.set_pipeline(pipe(entry));
             pass.set_bind_group(0, bg_lists, &[]);
             pass.dispatch_workgroups_indirect(&self.auto_args, offset);

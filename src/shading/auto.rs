@@ -16,6 +16,16 @@
 //!    `cubature-adaptive` — better than the near-field methods from k ≈ 1.5 on, at a third of the cost.
 //! 3. `cubature-adaptive` (one level) for the near field, where no point rule holds.
 //!
+//! and, for a luminaire whose photometric centre lies behind p's horizon (n·(c − p) ≤ 0, so its
+//! point estimate is 0) while part of its polygon is in front of it, the
+//! **clipped point** (one lookup): the polygon clipped by p's tangent plane, of area A_c and centroid
+//! c_c, as a point light at c_c carrying the share A_c/A of the intensity,
+//! E ≈ (A_c/A)·I(ω_c)·cos θ_in(c_c)/|p − c_c|². The integrand of E vanishes linearly on the clip line,
+//! which the centroid rule integrates exactly, so its relative error falls as (size/d)² like the
+//! point's; measured against `reference` on horizon-clipped poses of five profiles
+//! (examples/auto_clipped.rs) its RMS relative error at every k is below the point's in the model's
+//! grazing bin, and its absolute error is below 10⁻³ of the bound B (below) from k = 1.5 on.
+//!
 //! # The error model (per luminaire, measured)
 //! [`measure_model`] evaluates `point` and `gauss4` against `reference` (to 10⁻³) at k on a log grid
 //! from 1 to 64 and at 9 directions in each of three elevation bins (0–20°, 20–50°, 50–90° from the
@@ -30,13 +40,19 @@
 //! have independent signs, so n errors of tol·E/√n each add up to an RMS of tol·E. The tier used is
 //! the first of point, gauss4 whose k_M(τ) ≤ k for the largest τ ∈ TAUS not above aᵢ (the smallest τ
 //! when aᵢ is below it), else the near-field tier. A luminaire whose centre is below the horizon or sends
-//! nothing towards p (eᵢ = 0) may still light p with the rest of its polygon: it gets the near-field
-//! tier unless its bound (below) is under the allowance tol·E/√n.
+//! nothing towards p (eᵢ = 0) may still light p with the rest of its polygon: it is skipped when its
+//! bound Bᵢ (below) is under the allowance tol·E/√n; when its centre is behind the horizon it gets the
+//! clipped point where the point's k(τ) ≤ k for the τ of aᵢ = allowance/Bᵢ (its error is at most the
+//! point's relative error times the value, and the value at most Bᵢ: so at most the allowance); the
+//! near-field tier otherwise.
 //!
 //! # Culling (scenes with many luminaires)
-//! A luminaire cannot give more than B = dimming · I_max / d² at p, d = |p − c| − s (every direction
-//! carries at most I_max — the largest intensity towards p's side of the light plane, [`bound`];
-//! every polygon point is within the diameter s of the centroid c; cos θ_in ≤ 1).
+//! A luminaire cannot give more than B = dimming · I_max · min(1, h/d) / d² at p ([`bound`]), with
+//! d = |p − c| − R − ε and h = n·(c − p) + R·|n_⊥| + ε: every direction carries at most I_max (the
+//! largest intensity towards p's side of the light plane); every polygon point x = c + u lies within
+//! the circumradius R of the centroid c in the light plane (u ⟂ nadir), so |x − p| ≥ d and
+//! n·(x − p) ≤ h (n_⊥: n's part in the light plane), hence cos θ_in ≤ h/d; ε (the light-plane guard,
+//! [`super::plane_eps`]) covers the guarded point. h ≤ 0: the polygon is behind p's tangent plane, B = 0.
 //! The pre-pass visits the luminaires in order and skips one whose B is below [`CULL_FRACTION`] of the
 //! illuminance summed so far (so the culled light is at most n·CULL_FRACTION of the result).
 //! The WGSL twin (`shaders/auto.wgsl`) runs the same two passes per pixel.
@@ -76,6 +92,8 @@ pub struct Model {
 pub enum Tier {
     Point,
     Gauss4,
+    /// The clipped point (module comment): the centre behind the horizon, the polygon partly in front.
+    Clipped,
     Near,
 }
 
@@ -84,6 +102,7 @@ impl Tier {
         match self {
             Tier::Point => "point",
             Tier::Gauss4 => "gauss4",
+            Tier::Clipped => "clipped-point",
             Tier::Near => "cubature-adaptive",
         }
     }
@@ -129,6 +148,16 @@ pub fn gauss4(q: &Query) -> f64 {
 
 fn k_grid() -> Vec<f64> {
     (0..13).map(|i| 64f64.powf(i as f64 / 12.0)).collect()
+}
+
+/// The clipped point (module comment, tier list) at a prepared query: 0 when nothing of the polygon
+/// is in front of p.
+pub fn clipped_point(q: &Query) -> f64 {
+    if q.clipped.len() < 3 || !(q.lum.area_m2 > 0.0) {
+        return 0.0;
+    }
+    let a_c = 0.5 * super::geometry::newell_normal(&q.clipped).dot(q.lum.nadir).abs();
+    q.point_light(super::geometry::polygon_centroid(&q.clipped), (a_c / q.lum.area_m2).min(1.0))
 }
 
 /// Measures a luminaire's error model (module comment). Deterministic; a few hundred `reference`
@@ -245,6 +274,21 @@ pub fn tier(lum: &Luminaire, p: DVec3, allowed: f64) -> Tier {
     }
 }
 
+/// The tier for a luminaire whose point estimate at p is 0, allowed the absolute error `allowance`
+/// (lx; module comment): `Point` (its 0 stands) when its bound is within the allowance, `Clipped`
+/// when its centre is behind p's horizon and the point's model holds for the relative error
+/// allowance/bound at p's distance, else `Near`.
+pub fn tier_unlit(lum: &Luminaire, dimming: f64, p: DVec3, normal: DVec3, allowance: f64) -> Tier {
+    let b = bound(lum, dimming, p, normal);
+    if b <= allowance {
+        return Tier::Point;
+    }
+    if normal.dot(lum.position - p) <= 0.0 && b.is_finite() && tier(lum, p, allowance / b) == Tier::Point {
+        return Tier::Clipped;
+    }
+    Tier::Near
+}
+
 /// The tier for a single luminaire at the default tolerance (n = 1: allowed = tol).
 pub fn choose(lum: &Luminaire, p: DVec3) -> Tier {
     tier(lum, p, TOLERANCE)
@@ -254,6 +298,7 @@ fn eval_tier(t: Tier, q: &Query) -> f64 {
     match t {
         Tier::Point => point::eval(q),
         Tier::Gauss4 => gauss4(q),
+        Tier::Clipped => clipped_point(q),
         Tier::Near => cubature_adaptive::eval(q, NEAR_LEVELS),
     }
 }
@@ -274,19 +319,35 @@ pub fn eval_tol(q: &Query, tol: f64) -> f64 {
     if t == Tier::Point { e } else { eval_tier(t, q) }
 }
 
-/// The bound dimming · I_max / d² (lx) of a luminaire's illuminance at p, with d = |p − c| − s
-/// (module comment); ∞ closer than that. I_max is the largest intensity towards p's side of the light
-/// plane: every ray from the planar polygon to p leaves on that side (γ < 90° on the nadir side).
-/// So a downlight bounds the ceiling above it by 0 at any distance.
-pub fn bound(lum: &Luminaire, dimming: f64, p: DVec3) -> f64 {
+/// The bound dimming · I_max · min(1, h/d) / d² (lx) of a luminaire's illuminance at p on a surface
+/// with unit normal n (module comment, Culling); ∞ closer than the polygon's circumradius. I_max is
+/// the largest intensity towards p's side of the light plane: every ray from the planar polygon to p
+/// leaves on that side (γ < 90° on the nadir side). So a downlight bounds the ceiling above it by 0
+/// at any distance, and a luminaire wholly behind p's tangent plane by 0.
+pub fn bound(lum: &Luminaire, dimming: f64, p: DVec3, n: DVec3) -> f64 {
     let (down, up) = lum.max_cd_down_up;
-    let h = (p - lum.position).dot(lum.nadir);
-    let imax = if h > 0.0 { down } else if h < 0.0 { up } else { down.max(up) };
+    let hp = (p - lum.position).dot(lum.nadir);
+    let imax = if hp > 0.0 { down } else if hp < 0.0 { up } else { down.max(up) };
     if !(imax > 0.0) {
         return 0.0;
     }
-    let d = (p - lum.centroid()).length() - lum.diameter();
-    if d > 0.0 { dimming * imax / (d * d) } else { f64::INFINITY }
+    let c = lum.centroid();
+    let r = circumradius(lum);
+    let eps = super::plane_eps(lum);
+    let n_perp = n - lum.nadir * n.dot(lum.nadir);
+    let h = n.dot(c - p) + r * n_perp.length() + eps;
+    if !(h > 0.0) {
+        return 0.0;
+    }
+    let d = (p - c).length() - r - eps;
+    if d > 0.0 { dimming * imax * (h / d).min(1.0) / (d * d) } else { f64::INFINITY }
+}
+
+/// The largest distance of a polygon vertex from the centroid, metres (so every polygon point is
+/// within it: the polygon is convex).
+pub fn circumradius(lum: &Luminaire) -> f64 {
+    let c = lum.centroid();
+    lum.polygon.iter().map(|v| (*v - c).length()).fold(0.0, f64::max)
 }
 
 /// Per-pixel statistics of [`illuminance_scene`].
@@ -296,6 +357,7 @@ pub struct Stats {
     pub used: usize,
     pub point: usize,
     pub gauss4: usize,
+    pub clipped: usize,
     pub near: usize,
 }
 
@@ -317,7 +379,7 @@ pub fn illuminance_scene_tol(lums: &[(&Luminaire, f64)], point: DVec3, normal: D
     let mut pre: Vec<Option<f64>> = Vec::with_capacity(lums.len());
     let mut sum = 0.0;
     for (lum, dim) in lums {
-        if !(*dim > 0.0) || (sum > 0.0 && bound(lum, *dim, point) < CULL_FRACTION * sum) {
+        if !(*dim > 0.0) || (sum > 0.0 && bound(lum, *dim, point, n) < CULL_FRACTION * sum) {
             pre.push(None);
             continue;
         }
@@ -333,23 +395,17 @@ pub fn illuminance_scene_tol(lums: &[(&Luminaire, f64)], point: DVec3, normal: D
     for ((lum, dim), pe) in lums.iter().zip(&pre) {
         let Some(ei) = *pe else { continue };
         st.used += 1;
-        let t = if ei > 0.0 {
-            tier(lum, point, allowance / ei)
-        } else if bound(lum, *dim, point) <= allowance {
-            Tier::Point
-        } else {
-            Tier::Near
-        };
+        let t = if ei > 0.0 { tier(lum, point, allowance / ei) } else { tier_unlit(lum, *dim, point, n, allowance) };
         match t {
             Tier::Point => {
                 st.point += 1;
                 e += ei;
             }
             other => {
-                if other == Tier::Gauss4 {
-                    st.gauss4 += 1;
-                } else {
-                    st.near += 1;
+                match other {
+                    Tier::Gauss4 => st.gauss4 += 1,
+                    Tier::Clipped => st.clipped += 1,
+                    _ => st.near += 1,
                 }
                 if let Some(q) = Query::new(lum, point, normal) {
                     e += dim * super::sanitize(eval_tier(other, &q));
