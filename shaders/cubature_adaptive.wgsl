@@ -14,10 +14,12 @@
 // least-squares line J = I/A ≈ α + β·c through its corners: where α > 0 (β clamped at 0),
 // E_T = α·G_T + β·P_T with G_T = ∫_T cos θ_in/cos θ_out dω ≈ P_T · Σ kₘ/cₘ / Σ kₘ over the edge
 // midpoints m (kₘ = max(n·uₘ, 0)) — exact for a Lambertian (α = 0) and nearly so for a constant
-// intensity, whose L ∝ 1/cos θ_out the luminance model underrates. At most CA_MAX_TRIS triangles:
-// 24 here, 64 in the CPU specification (MAX_TRIANGLES) — with 64 lavapipe's shader compiler takes
-// more than 15 minutes (42 s at 24, 84 s at 32, measured with tests/gpu_adaptive_auto.rs); the two
-// differ only where more than 24 triangles would be made.
+// intensity, whose L ∝ 1/cos θ_out the luminance model underrates. The triangles live in ca_tris,
+// at most CA_MAX_ACTIVE = 24 (MAX_ACTIVE): a full list makes its smallest-indicator triangle final
+// (summed into `done`) before the next split or fan triangle (the CPU's step 3, so both make the same
+// triangles); at most CA_MAX_TRIS = 64 triangles are made.
+// (A private array of 64 triangles takes lavapipe's shader compiler more than 15 minutes: 42 s at
+// 24, 84 s at 32, measured with tests/gpu_adaptive_auto.rs.)
 const CA_COS_OUT_MIN: f32 = 1e-6;
 const CA_SPLIT: f32 = 0.1;
 const CA_REL_TOL: f32 = 0.03;
@@ -25,7 +27,8 @@ const CA_SPAN: f32 = 0.35;
 const CA_SMALL_CHORD: f32 = 0.02;
 const CA_LINEAR_SPREAD: f32 = 0.05;
 const CA_LINEAR_MIN_COS: f32 = 0.05;
-const CA_MAX_TRIS: u32 = 24u;
+const CA_MAX_TRIS: u32 = 64u;
+const CA_MAX_ACTIVE: u32 = 24u;
 const CA_MID_CACHE: u32 = 16u;
 
 struct CaTri {
@@ -135,6 +138,23 @@ fn ca_final(t: CaTri, n: vec3f, nadir: vec3f) -> f32 {
     return (alpha * dot(k, 1.0 / c) / sk + beta) * psa;
 }
 
+// The list full: its triangle with the smallest indicator (the first of equals) is made final — its
+// E_T returned — and the last takes its place.
+fn ca_evict(nt: ptr<function, u32>, n: vec3f, nadir: vec3f) -> f32 {
+    var wi = 0u;
+    var wv = 3.4e38;
+    for (var i = 0u; i < *nt; i = i + 1u) {
+        if (ca_tris[i].ind < wv) {
+            wv = ca_tris[i].ind;
+            wi = i;
+        }
+    }
+    let e = ca_final(ca_tris[wi], n, nadir);
+    *nt = *nt - 1u;
+    ca_tris[wi] = ca_tris[*nt];
+    return e;
+}
+
 // The triangle with its corners rotated by one: (a, b, c) → (b, c, a).
 fn ca_rot(t: CaTri) -> CaTri {
     return CaTri(t.ub, t.uc, t.ua, t.l.yzx, t.w.yzx, t.t.yzx, t.th.yzx, t.est, t.ind);
@@ -168,86 +188,121 @@ fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f
         }
         ca_rad[i] = ca_edge(uq, u, qy.n);
     }
+    // the list ca_tris[0, nt) and the sum `done` of the triangles made final (CPU step 3)
+    // (Both loops below stop when the list is full and evict outside: on a SIMD rasteriser that runs
+    // every branch under a lane mask, an eviction inside them cost every split, 20 % on lavapipe.)
     var nt = 0u;
+    var done = 0.0;
     var e0 = 0.0;
-    for (var i = 0u; i < m; i = i + 1u) {
-        let j = select(i + 1u, 0u, i + 1u == m);
-        if (!(fan_area2(qy.q, m, i, nadir) > tol) || nt >= CA_MAX_TRIS) {
-            continue;
-        }
-        let b = ca_edge(ca_nu[i], ca_nu[j], qy.n);
-        let tr = ca_finish(CaTri(uq, ca_nu[i], ca_nu[j], vec3f(lq.x, ca_nl[i].x, ca_nl[j].x), vec3f(lq.y, ca_nl[i].y, ca_nl[j].y),
-            vec3f(ca_rad[i].x, b.x, -ca_rad[j].x), vec3f(ca_rad[i].y, b.y, ca_rad[j].y), 0.0, 0.0), qy.n);
-        e0 = e0 + tr.est;
-        ca_tris[nt] = tr;
-        nt = nt + 1u;
-    }
-    let lim = lookups + METHOD_VARIANT * nt;
-    let abs_tol = CA_REL_TOL * e0;
-    var nc = 0u;
+    var fan = 0u;
+    var i = 0u;
     loop {
-        if (!(lookups < lim && nt < CA_MAX_TRIS)) {
-            break;
-        }
-        var bi = 0u;
-        var bv = -1.0;
-        for (var i = 0u; i < nt; i = i + 1u) {
-            if (ca_tris[i].ind > bv) {
-                bv = ca_tris[i].ind;
-                bi = i;
-            }
-        }
-        if (!(bv > abs_tol)) {
-            break;
-        }
-        var t = ca_tris[bi];
-        // the edge with the largest luminance difference × angle becomes a→b
-        let w0 = abs(t.l.x - t.l.y) * t.th.x;
-        let w1 = abs(t.l.y - t.l.z) * t.th.y;
-        let w2 = abs(t.l.z - t.l.x) * t.th.z;
-        if (!(w0 >= w1 && w0 >= w2)) {
-            t = ca_rot(t);
-            if (!(w1 >= w2)) {
-                t = ca_rot(t);
-            }
-        }
-        let s = t.ua + t.ub;
-        let sl = length(s);
-        var um = vec3f(0.0, 0.0, 0.0);
-        if (sl > 0.0) {
-            um = s / sl;
-        }
-        var lm = vec2f(0.0, 0.0);
-        var found = false;
-        for (var k = 0u; k < nc; k = k + 1u) {
-            if (all(ca_mid_u[k] == um)) {
-                lm = ca_mid_l[k];
-                found = true;
+        loop {
+            if (i >= m) {
                 break;
             }
-        }
-        if (!found) {
-            if (sl > 0.0) {
-                lm = ca_look(li, um);
+            let j = select(i + 1u, 0u, i + 1u == m);
+            if (fan_area2(qy.q, m, i, nadir) > tol) {
+                if (nt >= CA_MAX_ACTIVE) {
+                    break; // full: evict below, then this triangle again
+                }
+                let b = ca_edge(ca_nu[i], ca_nu[j], qy.n);
+                let tr = ca_finish(CaTri(uq, ca_nu[i], ca_nu[j], vec3f(lq.x, ca_nl[i].x, ca_nl[j].x), vec3f(lq.y, ca_nl[i].y, ca_nl[j].y),
+                    vec3f(ca_rad[i].x, b.x, -ca_rad[j].x), vec3f(ca_rad[i].y, b.y, ca_rad[j].y), 0.0, 0.0), qy.n);
+                e0 = e0 + tr.est;
+                fan = fan + 1u;
+                ca_tris[nt] = tr;
+                nt = nt + 1u;
             }
-            lookups = lookups + 1u;
-            if (nc < CA_MID_CACHE) {
-                ca_mid_u[nc] = um;
-                ca_mid_l[nc] = lm;
-                nc = nc + 1u;
-            }
+            i = i + 1u;
         }
-        let emc = ca_edge(um, t.uc, qy.n);
-        let half = 0.5 * t.t.x;
-        let hth = 0.5 * t.th.x;
-        // (a, m, c): edges a→m, m→c, c→a; (m, b, c): edges m→b, b→c, c→m
-        ca_tris[bi] = ca_finish(CaTri(t.ua, um, t.uc, vec3f(t.l.x, lm.x, t.l.z), vec3f(t.w.x, lm.y, t.w.z),
-            vec3f(half, emc.x, t.t.z), vec3f(hth, emc.y, t.th.z), 0.0, 0.0), qy.n);
-        ca_tris[nt] = ca_finish(CaTri(um, t.ub, t.uc, vec3f(lm.x, t.l.y, t.l.z), vec3f(lm.y, t.w.y, t.w.z),
-            vec3f(half, t.t.y, -emc.x), vec3f(hth, t.th.y, emc.y), 0.0, 0.0), qy.n);
-        nt = nt + 1u;
+        if (i >= m) {
+            break;
+        }
+        done = done + ca_evict(&nt, qy.n, nadir);
     }
-    var e = 0.0;
+    let lim = lookups + METHOD_VARIANT * fan;
+    let abs_tol = CA_REL_TOL * e0;
+    var made = fan;
+    var nc = 0u;
+    loop {
+        var full = false;
+        loop {
+            if (!(lookups < lim && made < CA_MAX_TRIS)) {
+                break;
+            }
+            if (nt >= CA_MAX_ACTIVE) {
+                full = true;
+                break;
+            }
+            // the largest indicator (the first of equals) is split
+            var bi = 0u;
+            var bv = -1.0;
+            for (var i = 0u; i < nt; i = i + 1u) {
+                if (ca_tris[i].ind > bv) {
+                    bv = ca_tris[i].ind;
+                    bi = i;
+                }
+            }
+            if (!(bv > abs_tol)) {
+                break;
+            }
+            var t = ca_tris[bi];
+            // the edge with the largest luminance difference × angle becomes a→b
+            let w0 = abs(t.l.x - t.l.y) * t.th.x;
+            let w1 = abs(t.l.y - t.l.z) * t.th.y;
+            let w2 = abs(t.l.z - t.l.x) * t.th.z;
+            if (!(w0 >= w1 && w0 >= w2)) {
+                t = ca_rot(t);
+                if (!(w1 >= w2)) {
+                    t = ca_rot(t);
+                }
+            }
+            let s = t.ua + t.ub;
+            let sl = length(s);
+            var um = vec3f(0.0, 0.0, 0.0);
+            if (sl > 0.0) {
+                um = s / sl;
+            }
+            var lm = vec2f(0.0, 0.0);
+            var found = false;
+            for (var k = 0u; k < nc; k = k + 1u) {
+                if (all(ca_mid_u[k] == um)) {
+                    lm = ca_mid_l[k];
+                    found = true;
+                    break;
+                }
+            }
+            if (!found) {
+                if (sl > 0.0) {
+                    lm = ca_look(li, um);
+                }
+                lookups = lookups + 1u;
+                if (nc < CA_MID_CACHE) {
+                    ca_mid_u[nc] = um;
+                    ca_mid_l[nc] = lm;
+                    nc = nc + 1u;
+                }
+            }
+            let emc = ca_edge(um, t.uc, qy.n);
+            let half = 0.5 * t.t.x;
+            let hth = 0.5 * t.th.x;
+            // (a, m, c): edges a→m, m→c, c→a; (m, b, c): edges m→b, b→c, c→m
+            let c1 = ca_finish(CaTri(t.ua, um, t.uc, vec3f(t.l.x, lm.x, t.l.z), vec3f(t.w.x, lm.y, t.w.z),
+                vec3f(half, emc.x, t.t.z), vec3f(hth, emc.y, t.th.z), 0.0, 0.0), qy.n);
+            let c2 = ca_finish(CaTri(um, t.ub, t.uc, vec3f(lm.x, t.l.y, t.l.z), vec3f(lm.y, t.w.y, t.w.z),
+                vec3f(half, t.t.y, -emc.x), vec3f(hth, t.th.y, emc.y), 0.0, 0.0), qy.n);
+            made = made + 1u;
+            ca_tris[bi] = c1;
+            ca_tris[nt] = c2;
+            nt = nt + 1u;
+        }
+        if (!full) {
+            break;
+        }
+        done = done + ca_evict(&nt, qy.n, nadir);
+    }
+    var e = done;
     for (var i = 0u; i < nt; i = i + 1u) {
         e = e + ca_final(ca_tris[i], qy.n, nadir);
     }

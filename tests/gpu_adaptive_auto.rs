@@ -168,10 +168,8 @@ fn auto_in_luminaire_groups_and_bands_matches_cpu() {
 /// The standard office with 12 of its 1.2 m rectangular luminaires in a 3 × 4 grid: the desk and
 /// its sides see luminaires whose centre is behind their plane, so `auto` uses its
 /// clipped-point tier there (counted on the CPU at the pixels), and the GPU's clipped-point pass
-/// matches the CPU. (Not the bench's `office-24` itself: its 16-gon luminaires meet the near-field
-/// tier's GPU limit of 24 triangles — cubature_adaptive::GPU_MAX_TRIANGLES, 64 on the CPU — and its
-/// grid puts 1.2 m luminaires through the walls; at both `cubature-adaptive`'s twins differ by a few %
-/// on some pixels of the ceiling and the walls.)
+/// matches the CPU. (Not the bench's `office-24` itself: its grid puts 1.2 m luminaires through the
+/// walls, where `cubature-adaptive`'s twins differ by a few % at some wall pixels in the light plane.)
 #[test]
 fn auto_clipped_point_matches_cpu_in_the_24_luminaire_office() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
@@ -222,3 +220,43 @@ fn auto_clipped_point_matches_cpu_in_the_24_luminaire_office() {
     }
 }
 
+
+/// The office's round luminaires are 16-gons: 16 fan triangles, 32 extra lookups at two levels — more
+/// triangles than the GPU's candidate list holds (cubature_adaptive::MAX_ACTIVE); a 32-gon has more
+/// fan triangles than it holds. The twins still make the same triangles (step 3 of src/shading/cubature_adaptive.rs), on the ceiling 10 cm above
+/// them too. (Before the candidate list the GPU stopped at 24 triangles: 405 of 6912 pixels of the
+/// 24-luminaire office differed by more than 0.5 %, up to 7.7 %.)
+#[test]
+fn cubature_adaptive_matches_cpu_for_round_luminaires() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut s = Scene::load(&root.join("public/scenes/office.json")).unwrap();
+    let round = s.luminaires[2].clone();
+    assert_eq!(round.luminaire.polygon.len(), 16);
+    s.luminaires = (0..6)
+        .map(|i| {
+            let pos = glam::DVec3::new(0.8 + 0.9 * i as f64, 1.0 + 0.4 * (i % 3) as f64, 2.7);
+            let l = polylight::luminaire::Luminaire::new(round.luminaire.photometry.clone(), pos, glam::DVec3::NEG_Z, glam::DVec3::X, None, 16).unwrap();
+            polylight::scene::SceneLuminaire { luminaire: l, ..round.clone() }
+        })
+        .collect();
+    // and a Lambertian 32-gon: more fan triangles than the candidate list holds
+    let poly: Vec<glam::DVec3> = (0..32)
+        .map(|i| {
+            let a = -(i as f64) / 32.0 * std::f64::consts::TAU;
+            glam::DVec3::new(3.2 + 0.35 * a.cos(), 3.0 + 0.35 * a.sin(), 2.7)
+        })
+        .collect();
+    let l32 = polylight::luminaire::Luminaire::new(Arc::new(lambertian(800.0, 0.7, 0.7)), glam::DVec3::new(3.2, 3.0, 2.7), glam::DVec3::NEG_Z, glam::DVec3::X, Some(poly), 16).unwrap();
+    assert_eq!(l32.polygon.len(), 32);
+    s.luminaires.push(polylight::scene::SceneLuminaire { luminaire: l32, ..round.clone() });
+    // looking up at the ceiling above the luminaires and down the room
+    s.camera.position = glam::DVec3::new(5.5, 3.6, 1.2);
+    s.camera.target = glam::DVec3::new(2.5, 1.4, 2.6);
+    for levels in [1, 2] {
+        let m = Method::CubatureAdaptive { levels };
+        let cpu = move |s: &Scene, p, n| s.luminaires.iter().map(|l| l.dimming * shading::illuminance(m, &l.luminaire, p, n)).sum();
+        let (worst, n, flips, _) = check_in(&s, None, m, &cpu);
+        assert!(n > 5000, "only {n} pixels");
+        assert!(flips * 200 <= n && worst <= 0.03, "{}: {flips} of {n} pixels over {TOL}, worst {worst}", m.label());
+    }
+}

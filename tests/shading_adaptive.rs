@@ -30,6 +30,33 @@ fn exact_for_a_lambertian_emitter_in_the_near_field() {
 }
 
 #[test]
+fn exact_for_a_lambertian_32_gon_more_fan_triangles_than_candidates() {
+    // A 32-gon: its fan has more triangles than the candidate list holds (MAX_ACTIVE), so the fan
+    // itself makes candidates final (step 3); every one of them must still count.
+    use glam::DVec3;
+    let ph = Arc::new(Photometry::lambertian(1000.0, 0.6, 0.6));
+    let poly: Vec<DVec3> = (0..32).map(|i| {
+        let a = -(i as f64) / 32.0 * std::f64::consts::TAU;
+        DVec3::new(0.3 * a.cos(), 0.3 * a.sin(), 3.0)
+    }).collect();
+    let lum = polylight::luminaire::Luminaire::new(ph, DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, DVec3::X, Some(poly), 16).unwrap();
+    assert_eq!(lum.polygon.len(), 32);
+    assert!(lum.polygon.len() > shading::cubature_adaptive::MAX_ACTIVE);
+    let mut worst: f64 = 0.0;
+    for (p, n) in sets::near_field_set(&lum, 40, 3) {
+        let lam = shading::illuminance(Method::Lambert, &lum, p, n);
+        for levels in 0..=2 {
+            let e = shading::illuminance(Method::CubatureAdaptive { levels }, &lum, p, n);
+            if lam > 0.0 {
+                worst = worst.max((e - lam).abs() / lam);
+            }
+        }
+    }
+    eprintln!("32-gon: worst {worst:.2e}");
+    assert!(worst < 1e-4, "{worst}");
+}
+
+#[test]
 fn near_field_nrmse_well_below_cubature() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
     let files = ["eulumdat-luminance_sample_01.ldt", "eulumdat-luminance_sample_06.ldt", "tight_focused.ies"];

@@ -30,6 +30,14 @@
 //!    exactly half its edge term and angle; only the new edge u_m→u_c is computed, once for both
 //!    halves (with opposite signs). The lookup at u_m is shared with the neighbour across the cut
 //!    edge when it is cut too (same u_m bit for bit). At most [`MAX_TRIANGLES`] triangles.
+//!    The triangles live in a list of at most [`MAX_ACTIVE`]: when it is full, the one with the
+//!    smallest indicator (the first of equals) — one the order would never pick if it is within the
+//!    tolerance, else the last it would — is made final (its E_T summed) before the next split or
+//!    fan triangle. So the WGSL twin, whose private array is that list, makes the same triangles.
+//!    Measured (`examples/adaptive_tune.rs`, near-field set): the same NRMSE to three digits as an
+//!    unbounded list (0.237 / 0.089 of cubature's at one / two levels); the former twin, which
+//!    stopped at 24 triangles, refined the office's 16-gon luminaires half as far (0.428 / 0.390) and
+//!    dropped the fan triangles past the 24th of polygons with more vertices.
 //!    Bisection spends one lookup per step where the paper-era split in four spent three, and the
 //!    greedy order spends them on the triangles that carry the largest luminance contrast × P_T
 //!    (measured, `cargo run --release --example adaptive_tune`, docs/methods.md).
@@ -57,8 +65,8 @@
 //! agrees with the edge sum to O(θ²) ≈ 4e-4 relative (cos θ_in is linear in ω: the mean of its corners
 //! is its mean over the planar triangle, and the spherical one differs from it at second order in the
 //! triangle's angular size θ).
-//! The WGSL twin (`shaders/cubature_adaptive.wgsl`) runs the same steps with fixed arrays (at most
-//! [`GPU_MAX_TRIANGLES`] triangles: it differs from this where more would be made).
+//! The WGSL twin (`shaders/cubature_adaptive.wgsl`) runs the same steps with fixed arrays (the
+//! candidate list of [`MAX_ACTIVE`] triangles, step 3).
 use super::{COS_OUT_MIN, Query};
 use glam::DVec3;
 
@@ -77,10 +85,12 @@ pub const SPLIT_SPAN: f64 = 0.35;
 /// one (docs/methods.md measures both against issue 6's goals).
 pub const DEFAULT_LEVELS: u32 = 2;
 pub const MAX_LEVELS: u32 = 4;
-/// Most triangles the refinement keeps. The WGSL twin keeps at most [`GPU_MAX_TRIANGLES`]: a private
-/// array of 64 triangles takes lavapipe's shader compiler more than 15 minutes (42 s at 24).
+/// Most triangles the refinement makes (a stop, counted over final and candidate triangles).
 pub const MAX_TRIANGLES: usize = 64;
-pub const GPU_MAX_TRIANGLES: usize = 24;
+/// Most triangles kept at once (module step 3; a full list makes its smallest-indicator triangle
+/// final): the length of the WGSL twin's private array — one of 64 triangles takes lavapipe's
+/// shader compiler more than 15 minutes (42 s at 24).
+pub const MAX_ACTIVE: usize = 24;
 /// Most midpoint lookups remembered for sharing between neighbours.
 pub const MID_CACHE: usize = 16;
 /// Chord (≈ angle, rad) below which every edge of a triangle must lie for the WGSL twin to take its
@@ -277,11 +287,29 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
     // the fan of geometry::fan: triangles (q, vᵢ, vᵢ₊₁) with positive area
     let scale = q.clipped.iter().map(|x| (*x - q.clipped[0]).length()).fold(0.0, f64::max);
     let tol = 1e-12 * scale * scale;
-    let mut tris: Vec<Tri> = Vec::with_capacity(MAX_TRIANGLES);
+    // the candidates (module step 3), and the sum of the final triangles' E_T
+    let mut tris: Vec<Tri> = Vec::with_capacity(MAX_ACTIVE);
+    let mut done = 0.0;
+    let fin = |t: &Tri| final_estimate(t, q, model, min_cos);
+    // the list full: the triangle with the smallest indicator (the first of equals) is made final
+    let evict = |tris: &mut Vec<Tri>, done: &mut f64| {
+        if tris.len() >= MAX_ACTIVE {
+            let (mut wi, mut wv) = (0, f64::INFINITY);
+            for (i, t) in tris.iter().enumerate() {
+                if t.ind < wv {
+                    wv = t.ind;
+                    wi = i;
+                }
+            }
+            *done += fin(&tris[wi]);
+            tris.swap_remove(wi);
+        }
+    };
     let mut e0 = 0.0;
+    let mut fan = 0u32;
     for i in 0..m {
         let j = if i + 1 == m { 0 } else { i + 1 };
-        if !((q.clipped[i] - q.q).cross(q.clipped[j] - q.q).dot(lum.nadir) > tol) || tris.len() >= MAX_TRIANGLES {
+        if !((q.clipped[i] - q.q).cross(q.clipped[j] - q.q).dot(lum.nadir) > tol) {
             continue;
         }
         let (a, b) = (&nodes[i], &nodes[j]);
@@ -297,14 +325,18 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
         };
         finish(&mut t, prm);
         e0 += t.est;
+        fan += 1;
+        evict(&mut tris, &mut done);
         tris.push(t);
     }
-    let budget = levels.saturating_mul(tris.len() as u32);
+    let budget = levels.saturating_mul(fan);
     let lim = lookups.saturating_add(budget);
     let abs_tol = rel_tol * e0;
+    let mut made = fan as usize;
     let mut cache = [(DVec3::ZERO, 0.0, 0.0); MID_CACHE];
     let mut nc = 0;
-    while lookups < lim && tris.len() < MAX_TRIANGLES {
+    while lookups < lim && made < MAX_TRIANGLES {
+        evict(&mut tris, &mut done);
         let (mut bi, mut bv) = (0, -1.0);
         for (i, t) in tris.iter().enumerate() {
             if t.ind > bv {
@@ -350,8 +382,9 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
         let mut c2 = Tri { u: [um, t.u[kb], t.u[kc]], l: [lm, t.l[kb], t.l[kc]], c: [cm, t.c[kb], t.c[kc]], t: [half, t.t[kb], -tmc], th: [hth, t.th[kb], thmc], est: 0.0, ind: 0.0 };
         finish(&mut c1, prm);
         finish(&mut c2, prm);
+        made += 1;
         tris[bi] = c1;
         tris.push(c2);
     }
-    (tris.iter().map(|t| final_estimate(t, q, model, min_cos)).sum(), lookups)
+    (done + tris.iter().map(fin).sum::<f64>(), lookups)
 }
