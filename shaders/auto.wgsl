@@ -298,53 +298,12 @@ fn auto_item(k: u32, tier: u32) -> vec2u {
     return vec2u(0u, 0u);
 }
 
-// The listed pixel's gauss4 luminaires, dimmed and sanitised, added to its accumulator (each entry
-// point holds only its own tier's code: see the execution note above).
-@compute @workgroup_size(64)
-fn auto_gauss(@builtin(global_invocation_id) gid: vec3u) {
-    let it = auto_item(gid.x, 1u);
-    let p = gbuf_pos[it.x].xyz;
-    let n = gbuf_nrm[it.x].xyz;
-    var m = it.y;
-    var acc = 0.0;
-    while (m != 0u) {
-        let li = frame.lrange.x + firstTrailingBit(m);
-        m = m & (m - 1u);
-        let v = auto_gauss4(li, p, n);
-        if (v > 0.0 && v < 3.0e38) {
-            acc = acc + v * lums[li].pos.w;
-        }
-    }
-    if (it.y != 0u) {
-        accum[it.x] = accum[it.x] + acc;
-    }
-}
-
-// The listed pixel's clipped-point luminaires, as auto_gauss.
-@compute @workgroup_size(64)
-fn auto_clipped(@builtin(global_invocation_id) gid: vec3u) {
-    let it = auto_item(gid.x, 3u);
-    let p = gbuf_pos[it.x].xyz;
-    let n = gbuf_nrm[it.x].xyz;
-    var m = it.y;
-    var acc = 0.0;
-    while (m != 0u) {
-        let li = frame.lrange.x + firstTrailingBit(m);
-        m = m & (m - 1u);
-        let v = auto_clipped_point(li, p, n);
-        if (v > 0.0 && v < 3.0e38) {
-            acc = acc + v * lums[li].pos.w;
-        }
-    }
-    if (it.y != 0u) {
-        accum[it.x] = accum[it.x] + acc;
-    }
-}
-
-// The listed pixel's near-field luminaires (cubature-adaptive, one level), as auto_gauss.
-@compute @workgroup_size(64)
-fn auto_near(@builtin(global_invocation_id) gid: vec3u) {
-    let it = auto_item(gid.x, 2u);
+// The listed pixel k of tier `tier`'s list (1 gauss4, 2 near field — cubature-adaptive, one level —,
+// 3 clipped point): its luminaires of that tier, dimmed and sanitised, added to its accumulator. Each
+// entry point below passes its tier as a constant, so once the call is inlined it holds only its own
+// tier's code (see the execution note above).
+fn auto_list_pass(k: u32, tier: u32) {
+    let it = auto_item(k, tier);
     let p = gbuf_pos[it.x].xyz;
     let n = gbuf_nrm[it.x].xyz;
     var rng = pcg(it.x ^ pcg(frame.size.w * 9781u + frame.params.z));
@@ -353,7 +312,14 @@ fn auto_near(@builtin(global_invocation_id) gid: vec3u) {
     while (m != 0u) {
         let li = frame.lrange.x + firstTrailingBit(m);
         m = m & (m - 1u);
-        let v = adaptive_illuminance(li, p, n, &rng);
+        var v = 0.0;
+        if (tier == 1u) {
+            v = auto_gauss4(li, p, n);
+        } else if (tier == 3u) {
+            v = auto_clipped_point(li, p, n);
+        } else {
+            v = adaptive_illuminance(li, p, n, &rng);
+        }
         if (v > 0.0 && v < 3.0e38) {
             acc = acc + v * lums[li].pos.w;
         }
@@ -361,4 +327,19 @@ fn auto_near(@builtin(global_invocation_id) gid: vec3u) {
     if (it.y != 0u) {
         accum[it.x] = accum[it.x] + acc;
     }
+}
+
+@compute @workgroup_size(64)
+fn auto_gauss(@builtin(global_invocation_id) gid: vec3u) {
+    auto_list_pass(gid.x, 1u);
+}
+
+@compute @workgroup_size(64)
+fn auto_clipped(@builtin(global_invocation_id) gid: vec3u) {
+    auto_list_pass(gid.x, 3u);
+}
+
+@compute @workgroup_size(64)
+fn auto_near(@builtin(global_invocation_id) gid: vec3u) {
+    auto_list_pass(gid.x, 2u);
 }

@@ -165,24 +165,30 @@ fn auto_in_luminaire_groups_and_bands_matches_cpu() {
     }
 }
 
+/// The standard office (public/scenes/office.json) with its luminaires replaced by copies of its
+/// luminaire `src`, pointing down, at `positions`.
+fn office_with(src: usize, positions: impl Iterator<Item = glam::DVec3>) -> Scene {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut s = Scene::load(&root.join("public/scenes/office.json")).unwrap();
+    let t = s.luminaires[src].clone();
+    s.luminaires = positions
+        .map(|pos| {
+            let l = polylight::luminaire::Luminaire::new(t.luminaire.photometry.clone(), pos, glam::DVec3::NEG_Z, glam::DVec3::X, None, 16).unwrap();
+            polylight::scene::SceneLuminaire { luminaire: l, ..t.clone() }
+        })
+        .collect();
+    s
+}
+
 /// The standard office with 12 of its 1.2 m rectangular luminaires in a 3 × 4 grid: the desk and
 /// its sides see luminaires whose centre is behind their plane, so `auto` uses its
 /// clipped-point tier there (counted on the CPU at the pixels), and the GPU's clipped-point pass
-/// matches the CPU. (Not the bench's `office-24` itself: its grid puts 1.2 m luminaires through the
-/// walls, where `cubature-adaptive`'s twins differ by a few % at some wall pixels in the light plane.)
+/// matches the CPU. (Not the bench's `office-24`: its grid puts 1.2 m luminaires through the walls,
+/// where `cubature-adaptive`'s twins differ by a few % at some wall pixels in the light plane.)
 #[test]
-fn auto_clipped_point_matches_cpu_in_the_24_luminaire_office() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut s = Scene::load(&root.join("public/scenes/office.json")).unwrap();
-    let src = s.luminaires[0].clone();
-    assert_eq!(src.luminaire.polygon.len(), 4);
-    s.luminaires = (0..12)
-        .map(|i| {
-            let pos = glam::DVec3::new(1.0 + 2.0 * (i % 3) as f64, 0.5 + (i / 3) as f64, 2.7);
-            let l = polylight::luminaire::Luminaire::new(src.luminaire.photometry.clone(), pos, glam::DVec3::NEG_Z, glam::DVec3::X, None, 16).unwrap();
-            polylight::scene::SceneLuminaire { luminaire: l, ..src.clone() }
-        })
-        .collect();
+fn auto_clipped_point_matches_cpu_at_the_desk() {
+    let mut s = office_with(0, (0..12).map(|i| glam::DVec3::new(1.0 + 2.0 * (i % 3) as f64, 0.5 + (i / 3) as f64, 2.7)));
+    assert_eq!(s.luminaires[0].luminaire.polygon.len(), 4);
     // looking at the desk's front (y = 1.4, the luminaires of the row y = 1.5 just behind its plane)
     // and its side x = 3.8
     s.camera.position = glam::DVec3::new(5.6, 0.2, 1.3);
@@ -220,25 +226,17 @@ fn auto_clipped_point_matches_cpu_in_the_24_luminaire_office() {
     }
 }
 
-
 /// The office's round luminaires are 16-gons: 16 fan triangles, 32 extra lookups at two levels — more
-/// triangles than the GPU's candidate list holds (cubature_adaptive::MAX_ACTIVE); a 32-gon has more
-/// fan triangles than it holds. The twins still make the same triangles (step 3 of src/shading/cubature_adaptive.rs), on the ceiling 10 cm above
-/// them too. (Before the candidate list the GPU stopped at 24 triangles: 405 of 6912 pixels of the
-/// 24-luminaire office differed by more than 0.5 %, up to 7.7 %.)
+/// triangles than the GPU's list holds (cubature_adaptive::MAX_ACTIVE); a 32-gon has more fan
+/// triangles than it holds. The twins still make the same triangles (step 3 of
+/// src/shading/cubature_adaptive.rs), on the ceiling 10 cm above them too. (Before the bounded list
+/// the GPU stopped at 24 triangles: 405 of 6912 pixels of the 24-luminaire office differed by more
+/// than 0.5 %, up to 7.7 %.)
 #[test]
 fn cubature_adaptive_matches_cpu_for_round_luminaires() {
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let mut s = Scene::load(&root.join("public/scenes/office.json")).unwrap();
-    let round = s.luminaires[2].clone();
+    let mut s = office_with(2, (0..6).map(|i| glam::DVec3::new(0.8 + 0.9 * i as f64, 1.0 + 0.4 * (i % 3) as f64, 2.7)));
+    let round = s.luminaires[0].clone();
     assert_eq!(round.luminaire.polygon.len(), 16);
-    s.luminaires = (0..6)
-        .map(|i| {
-            let pos = glam::DVec3::new(0.8 + 0.9 * i as f64, 1.0 + 0.4 * (i % 3) as f64, 2.7);
-            let l = polylight::luminaire::Luminaire::new(round.luminaire.photometry.clone(), pos, glam::DVec3::NEG_Z, glam::DVec3::X, None, 16).unwrap();
-            polylight::scene::SceneLuminaire { luminaire: l, ..round.clone() }
-        })
-        .collect();
     // and a Lambertian 32-gon: more fan triangles than the candidate list holds
     let poly: Vec<glam::DVec3> = (0..32)
         .map(|i| {

@@ -66,7 +66,7 @@
 //! is its mean over the planar triangle, and the spherical one differs from it at second order in the
 //! triangle's angular size θ).
 //! The WGSL twin (`shaders/cubature_adaptive.wgsl`) runs the same steps with fixed arrays (the
-//! candidate list of [`MAX_ACTIVE`] triangles, step 3).
+//! list of at most [`MAX_ACTIVE`] triangles, step 3).
 use super::{COS_OUT_MIN, Query};
 use glam::DVec3;
 
@@ -85,7 +85,7 @@ pub const SPLIT_SPAN: f64 = 0.35;
 /// one (docs/methods.md measures both against issue 6's goals).
 pub const DEFAULT_LEVELS: u32 = 2;
 pub const MAX_LEVELS: u32 = 4;
-/// Most triangles the refinement makes (a stop, counted over final and candidate triangles).
+/// Most triangles the refinement makes (a stop, counted over the final triangles and those in the list).
 pub const MAX_TRIANGLES: usize = 64;
 /// Most triangles kept at once (module step 3; a full list makes its smallest-indicator triangle
 /// final): the length of the WGSL twin's private array — one of 64 triangles takes lavapipe's
@@ -287,7 +287,7 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
     // the fan of geometry::fan: triangles (q, vᵢ, vᵢ₊₁) with positive area
     let scale = q.clipped.iter().map(|x| (*x - q.clipped[0]).length()).fold(0.0, f64::max);
     let tol = 1e-12 * scale * scale;
-    // the candidates (module step 3), and the sum of the final triangles' E_T
+    // the list (module step 3), and the sum of the final triangles' E_T
     let mut tris: Vec<Tri> = Vec::with_capacity(MAX_ACTIVE);
     let mut done = 0.0;
     let fin = |t: &Tri| final_estimate(t, q, model, min_cos);
