@@ -23,8 +23,9 @@
 //! E ≈ (A_c/A)·I(ω_c)·cos θ_in(c_c)/|p − c_c|². The integrand of E vanishes linearly on the clip line,
 //! which the centroid rule integrates exactly, so its relative error falls as (size/d)² like the
 //! point's; measured against `reference` on horizon-clipped poses of five profiles
-//! (examples/auto_clipped.rs) its RMS relative error at every k is below the point's in the model's
-//! grazing bin, and its absolute error is below 10⁻³ of the bound B (below) from k = 1.5 on.
+//! (examples/auto_clipped.rs: RMS relative error 4–12 % at k = 1.5, 0.4–0.7 % at k = 16) its absolute
+//! error stays below 0.9 % of the bound B (below) at every k ≥ 1.5, and never above τ·B for the τ that
+//! the point's model admits at the pose.
 //!
 //! # The error model (per luminaire, measured)
 //! [`measure_model`] evaluates `point` and `gauss4` against `reference` (to 10⁻³) at k on a log grid
@@ -42,8 +43,8 @@
 //! when aᵢ is below it), else the near-field tier. A luminaire whose centre is below the horizon or sends
 //! nothing towards p (eᵢ = 0) may still light p with the rest of its polygon: it is skipped when its
 //! bound Bᵢ (below) is under the allowance tol·E/√n; when its centre is behind the horizon it gets the
-//! clipped point where the point's k(τ) ≤ k for the τ of aᵢ = allowance/Bᵢ (its error is at most the
-//! point's relative error times the value, and the value at most Bᵢ: so at most the allowance); the
+//! clipped point where the point's k(τ) ≤ k for the τ of aᵢ = allowance/Bᵢ (its error was measured
+//! within τ·Bᵢ wherever the point's model admits τ — above —, so within the allowance); the
 //! near-field tier otherwise.
 //!
 //! # Culling (scenes with many luminaires)
