@@ -35,9 +35,10 @@
 //!    tolerance, else the last it would — is made final (its E_T summed) before the next split or
 //!    fan triangle. So the WGSL twin, whose private array is that list, makes the same triangles.
 //!    Measured (`examples/adaptive_tune.rs`, near-field set): the same NRMSE to three digits as an
-//!    unbounded list (0.237 / 0.089 of cubature's at one / two levels); the former twin, which
-//!    stopped at 24 triangles, refined the office's 16-gon luminaires half as far (0.428 / 0.390) and
-//!    dropped the fan triangles past the 24th of polygons with more vertices.
+//!    unbounded list (0.237 / 0.089 of cubature's at one / two levels). The former twin stopped at 24
+//!    triangles: it refined the office's 16-gon luminaires half as far (a CPU variant stopped alike,
+//!    not kept: 0.428 / 0.390) and dropped the fan triangles past the 24th of polygons with more
+//!    vertices.
 //!    Bisection spends one lookup per step where the paper-era split in four spent three, and the
 //!    greedy order spends them on the triangles that carry the largest luminance contrast × P_T
 //!    (measured, `cargo run --release --example adaptive_tune`, docs/methods.md).
