@@ -183,8 +183,9 @@ fn office_with(src: usize, positions: impl Iterator<Item = glam::DVec3>) -> Scen
 /// The standard office with 12 of its 1.2 m rectangular luminaires in a 3 × 4 grid: the desk and
 /// its sides see luminaires whose centre is behind their plane, so `auto` uses its
 /// clipped-point tier there (counted on the CPU at the pixels), and the GPU's clipped-point pass
-/// matches the CPU. (Not the bench's `office-24`: its grid puts 1.2 m luminaires through the walls,
-/// where `cubature-adaptive`'s twins differ by a few % at some wall pixels in the light plane.)
+/// matches the CPU. (The bench's `office-24` before its grid kept the luminaires inside the room had
+/// four 1.2 m ones 10 cm through the end walls, where `cubature-adaptive`'s twins differed by a few %
+/// at some wall pixels in the light plane; this grid keeps clear of the walls.)
 #[test]
 fn auto_clipped_point_matches_cpu_at_the_desk() {
     let mut s = office_with(0, (0..12).map(|i| glam::DVec3::new(1.0 + 2.0 * (i % 3) as f64, 0.5 + (i / 3) as f64, 2.7)));
@@ -257,4 +258,28 @@ fn cubature_adaptive_matches_cpu_for_round_luminaires() {
         assert!(n > 5000, "only {n} pixels");
         assert!(flips * 200 <= n && worst <= 0.03, "{}: {flips} of {n} pixels over {TOL}, worst {worst}", m.label());
     }
+}
+
+/// The bench's 24-luminaire office (`bench::run::office24`, the room `auto`'s time goal is measured
+/// in): GPU = CPU for `cubature-adaptive` and `auto` at every pixel. (Before the bounded triangle list
+/// and the grid inside the walls: 405 of 6912 pixels over 0.5 %, up to 7.7 %.)
+#[test]
+fn office24_gpu_matches_cpu() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let s = polylight::bench::run::office24(&Scene::load(&root.join("public/scenes/office.json")).unwrap());
+    assert_eq!(s.luminaires.len(), 24);
+    let size = s.room.size;
+    for l in &s.luminaires {
+        assert!(l.luminaire.polygon.iter().all(|v| v.x > 0.0 && v.y > 0.0 && v.x < size.x && v.y < size.y), "a luminaire reaches through a wall");
+    }
+    let m = Method::CubatureAdaptive { levels: 1 };
+    let cpu = move |s: &Scene, p, n| s.luminaires.iter().map(|l| l.dimming * shading::illuminance(m, &l.luminaire, p, n)).sum();
+    let (worst, n, flips, _) = check_in(&s, None, m, &cpu);
+    assert!(n > 5000 && flips * 200 <= n && worst <= 0.03, "cubature-adaptive:1: {flips} of {n} pixels over {TOL}, worst {worst}");
+    let cpu = |s: &Scene, p, n| {
+        let lums: Vec<_> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+        auto::illuminance_scene(&lums, p, n).0
+    };
+    let (worst, n, flips, _) = check_in(&s, None, Method::parse("auto").unwrap(), &cpu);
+    assert!(n > 5000 && flips * 200 <= n && worst <= 0.03, "auto: {flips} of {n} pixels over {TOL}, worst {worst}");
 }

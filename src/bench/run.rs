@@ -267,8 +267,10 @@ pub fn work_plane(lum_ph: &Arc<Photometry>, n: usize) -> (Luminaire, Vec<(DVec3,
     (lum, pts)
 }
 
-/// The 24-luminaire office: office.json with its luminaires replaced by a 6 × 4 grid (1 m pitch) of
-/// its two photometries, alternating.
+/// The 24-luminaire office: office.json with its luminaires replaced by a 6 × 4 grid of its two
+/// photometries, alternating, centred in the room at 1 m pitch or closer where that keeps every
+/// luminous polygon 5 cm inside the walls (in the 6 × 4 m office: 0.94 m along x, for the 1.2 m
+/// luminaires; before, at 1 m, four of them reached 10 cm into the end walls).
 pub fn office24(base: &Scene) -> Scene {
     let mut s = base.clone();
     let phs: Vec<_> = {
@@ -280,11 +282,23 @@ pub fn office24(base: &Scene) -> Scene {
         }
         v
     };
+    // the polygons' half extents along x and y in this pose, and the pitch that keeps them inside
+    let mut half = (0.0f64, 0.0f64);
+    for src in &phs {
+        let l = Luminaire::new(src.luminaire.photometry.clone(), DVec3::ZERO, DVec3::NEG_Z, DVec3::X, None, 16).expect("office luminaire");
+        for v in &l.polygon {
+            half = (half.0.max(v.x.abs()), half.1.max(v.y.abs()));
+        }
+    }
+    let size = base.room.size;
+    let pitch = |extent: f64, half: f64, n: f64| (1.0f64).min((extent - 2.0 * (half + 0.05)) / (n - 1.0)).max(0.0);
+    let (px, py) = (pitch(size.x, half.0, 6.0), pitch(size.y, half.1, 4.0));
     let mut lums = Vec::new();
     for i in 0..6 {
         for j in 0..4 {
             let src = &phs[(i + j) % phs.len()];
-            let pos = DVec3::new(0.5 + i as f64, 0.5 + j as f64, base.luminaires[0].luminaire.position.z);
+            let (x, y) = (0.5 * size.x + (i as f64 - 2.5) * px, 0.5 * size.y + (j as f64 - 1.5) * py);
+            let pos = DVec3::new(x, y, base.luminaires[0].luminaire.position.z);
             let l = Luminaire::new(src.luminaire.photometry.clone(), pos, DVec3::NEG_Z, DVec3::X, None, 16).expect("office luminaire");
             lums.push(crate::scene::SceneLuminaire { photometry_path: src.photometry_path.clone(), polygon_given: None, dimming: 1.0, luminaire: l });
         }
