@@ -49,20 +49,26 @@ fn check(m: Method, cpu: &dyn Fn(&Scene, glam::DVec3, glam::DVec3) -> f64) -> (f
     check_in(&near_scene(), None, m, cpu)
 }
 
-/// [`check`] in scene `s`, in bands of `band` pixels when given.
-fn check_in(s: &Scene, band: Option<u32>, m: Method, cpu: &dyn Fn(&Scene, glam::DVec3, glam::DVec3) -> f64) -> (f64, usize, usize, f64) {
-    let s = s.clone();
+/// One 96 × 72 frame of `m` in scene `s` (in bands of `band` pixels when given): its illuminance and
+/// its G-buffer (world points, normals).
+fn gpu_frame(s: &Scene, band: Option<u32>, m: Method) -> (Vec<f32>, Vec<[f32; 4]>, Vec<[f32; 4]>) {
     let mut r = renderer();
     if let Some(b) = band {
         r.set_band_pixels(b);
     }
     r.resize(96, 72).unwrap();
-    r.set_scene(&s).unwrap();
+    r.set_scene(s).unwrap();
     r.set_method(m);
     r.accumulate(1).unwrap();
     let e = pollster::block_on(r.read_illuminance()).unwrap();
     let (gp, gn) = pollster::block_on(r.read_gbuffer()).unwrap();
-    let cpu_e: Vec<f64> = (0..e.len()).map(|i| if gp[i][3] < 0.0 { 0.0 } else { cpu(&s, d3(gp[i]), d3(gn[i])) }).collect();
+    (e, gp, gn)
+}
+
+/// [`check`] in scene `s`, in bands of `band` pixels when given.
+fn check_in(s: &Scene, band: Option<u32>, m: Method, cpu: &dyn Fn(&Scene, glam::DVec3, glam::DVec3) -> f64) -> (f64, usize, usize, f64) {
+    let (e, gp, gn) = gpu_frame(s, band, m);
+    let cpu_e: Vec<f64> = (0..e.len()).map(|i| if gp[i][3] < 0.0 { 0.0 } else { cpu(s, d3(gp[i]), d3(gn[i])) }).collect();
     let emax = cpu_e.iter().copied().fold(0.0, f64::max);
     assert!(emax > 0.0);
     let (mut n, mut flips, mut worst, mut worst_ok) = (0, 0, 0.0f64, 0.0f64);
@@ -199,13 +205,7 @@ fn auto_clipped_point_matches_cpu_at_the_desk() {
         let m = Method::parse(name).unwrap();
         let Method::Auto { tol_permille } = m else { panic!("{name}") };
         let tol = tol_permille as f64 * 1e-3;
-        let mut r = renderer();
-        r.resize(96, 72).unwrap();
-        r.set_scene(&s).unwrap();
-        r.set_method(m);
-        r.accumulate(1).unwrap();
-        let e = pollster::block_on(r.read_illuminance()).unwrap();
-        let (gp, gn) = pollster::block_on(r.read_gbuffer()).unwrap();
+        let (e, gp, gn) = gpu_frame(&s, None, m);
         // the pixels whose CPU budget uses the clipped point, and the GPU's value there
         let (mut n, mut worst, mut used) = (0, 0.0f64, 0);
         for i in 0..e.len() {
