@@ -4,8 +4,7 @@
 // add up to an RMS of tol·E), and gets the first tier whose measured k(τ) ≤ k = |p − c|/s for the
 // largest τ ≤ a_i: point (its pre-pass value), gauss4 (four nodes c ± αe₁ ± βe₂, weights ¼), else
 // cubature-adaptive with one level. e_i = 0 (centre below the horizon or no light towards p): skipped
-// when the bound B = dimming·I_max/(|p − c| − s)² (I_max towards p's side of the light plane) is within
-// the allowance tol·E/√n; the clipped point (the polygon clipped by p's tangent plane as a point light
+// when the bound B (auto_bound below) is within the allowance tol·E/√n; the clipped point (the polygon clipped by p's tangent plane as a point light
 // at its centroid with the share A_c/A) when the centre is behind p's horizon and the point's k(τ) ≤ k
 // for the τ of allowance/B; else the near-field tier.
 // Pre-pass culling: a luminaire whose bound is below AUTO_CULL of the sum so far is skipped.

@@ -911,7 +911,6 @@ impl Renderer {
             pass.dispatch_workgroups(1, 1, 1);
         }
         for (entry, offset, label) in [("auto_gauss", 0u64, "auto gauss4"), ("auto_clipped", 32, "auto clipped point"), ("auto_near", 16, "auto near field")] {
-            if std::env::var("SKIP").map(|s| s.contains(entry)).unwrap_or(false) { continue; }
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(label), timestamp_writes: tw(false, last && entry == "auto_near") });
             pass.set_pipeline(pipe(entry));
             pass.set_bind_group(0, bg_lists, &[]);
