@@ -222,7 +222,7 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
         if (!(ei > 0.0)) {
             if (b <= allow) {
                 tier = 0u;
-            } else if (tier == 0u && b < 3.0e38 && dot(n, lums[i].pos.xyz - p) <= 0.0) {
+            } else if (allow > 0.0 && tier == 0u && b < 3.0e38 && dot(n, lums[i].pos.xyz - p) <= 0.0) {
                 tier = 3u;
             } else {
                 tier = 2u;

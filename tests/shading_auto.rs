@@ -189,3 +189,36 @@ fn the_clipped_point_stays_within_its_allowance() {
     eprintln!("clipped point chosen {chosen} times (near field {near}); worst error / allowance {worst:.3}");
     assert!(chosen > 200 && near > 20, "chosen {chosen}, near {near}: the poses miss the cases");
 }
+
+#[test]
+fn no_allowance_no_clipped_point() {
+    // A pixel lit only by luminaires whose centres are behind its horizon has E = 0 in the pre-pass,
+    // so the allowance is 0: none of them may take the clipped point (whose error is a fraction of
+    // its bound), and auto must equal its near-field tier there. Desk-side poses of the office's
+    // round luminaire far enough for the point's 1 % model.
+    let s = office();
+    let l = &s.luminaires[2].luminaire;
+    let c = l.centroid();
+    let mut checked = 0;
+    for k in [5.0, 8.0, 12.0] {
+        for az in [0.0f64, 1.0, 2.0] {
+            let d = DVec3::new(az.cos(), az.sin(), -1.0).normalize();
+            let p = c + d * (k * l.diameter());
+            // the centre just behind the horizon
+            let to_c = (c - p).normalize();
+            let perp = to_c.cross(DVec3::Z).normalize();
+            let n = (to_c * -0.02 + perp * (1.0f64 - 0.0004).sqrt()).normalize();
+            let Some(q) = Query::new(l, p, n) else { continue };
+            if q.clipped.len() < 3 {
+                continue;
+            }
+            assert_ne!(auto::tier_unlit(l, 1.0, p, n, 0.0), auto::Tier::Clipped, "{p} {n}");
+            let (e, st) = auto::illuminance_scene_tol(&[(l, 1.0)], p, n, auto::TOLERANCE);
+            assert_eq!(st.clipped, 0, "{p} {n}: {st:?}");
+            let near = shading::illuminance(Method::CubatureAdaptive { levels: auto::NEAR_LEVELS }, l, p, n);
+            assert_eq!(e, near, "{p} {n}");
+            checked += 1;
+        }
+    }
+    assert!(checked >= 6, "only {checked} poses");
+}

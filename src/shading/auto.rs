@@ -277,14 +277,15 @@ pub fn tier(lum: &Luminaire, p: DVec3, allowed: f64) -> Tier {
 
 /// The tier for a luminaire whose point estimate at p is 0, allowed the absolute error `allowance`
 /// (lx; module comment): `Point` (its 0 stands) when its bound is within the allowance, `Clipped`
-/// when its centre is behind p's horizon and the point's model holds for the relative error
-/// allowance/bound at p's distance, else `Near`.
+/// when the allowance is > 0, its centre is behind p's horizon and the point's model holds for the
+/// relative error allowance/bound at p's distance, else `Near`.
 pub fn tier_unlit(lum: &Luminaire, dimming: f64, p: DVec3, normal: DVec3, allowance: f64) -> Tier {
     let b = bound(lum, dimming, p, normal);
     if b <= allowance {
         return Tier::Point;
     }
-    if normal.dot(lum.position - p) <= 0.0 && b.is_finite() && tier(lum, p, allowance / b) == Tier::Point {
+    // (no allowance — the pre-pass found nothing lit — leaves no room for the clipped point's error)
+    if allowance > 0.0 && normal.dot(lum.position - p) <= 0.0 && b.is_finite() && tier(lum, p, allowance / b) == Tier::Point {
         return Tier::Clipped;
     }
     Tier::Near
