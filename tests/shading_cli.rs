@@ -102,3 +102,22 @@ fn answers_every_method_in_order_and_matches_the_library() {
     assert!(out[4]["error"].as_str().unwrap().contains("luminaire.nadir"), "{}", out[4]);
     assert!(out[5]["error"].as_str().unwrap().contains("luminaire.polygon"), "{}", out[5]);
 }
+
+#[test]
+fn a_query_without_luminaire_or_position_puts_the_luminaire_at_the_origin() {
+    let f = data("bollard.ies");
+    let lines = [
+        format!(r#"{{"photometry": "{f}", "point": [0.3,0.1,-1], "normal": [0,0,1], "methods": ["cubature", "reference"]}}"#),
+        format!(r#"{{"photometry": "{f}", "luminaire": {{"nadir": [0,0,-1]}}, "point": [0.3,0.1,-1], "normal": [0,0,1], "methods": ["cubature", "reference"]}}"#),
+        format!(r#"{{"photometry": "{f}", "luminaire": {{"position": [0,0,0]}}, "point": [0.3,0.1,-1], "normal": [0,0,1], "methods": ["cubature", "reference"]}}"#),
+        format!(r#"{{"photometry": "{f}", "luminaire": [0,0,0], "point": [0.3,0.1,-1], "normal": [0,0,1]}}"#),
+    ];
+    let (out, code) = shade(&lines.join("\n"));
+    assert_eq!(code, 0);
+    assert_eq!(out.len(), 4, "{out:?}");
+    let want = &out[2]["illuminance_lx"];
+    assert!(want["reference"].as_f64().unwrap() > 0.0, "{}", out[2]);
+    assert_eq!(&out[0]["illuminance_lx"], want, "{}", out[0]);
+    assert_eq!(&out[1]["illuminance_lx"], want, "{}", out[1]);
+    assert!(out[3]["error"].as_str().unwrap().contains("luminaire: expected an object"), "{}", out[3]);
+}

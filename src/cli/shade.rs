@@ -4,7 +4,8 @@
 //! `{"photometry": PATH, "luminaire": {"position": [x,y,z], "nadir": [0,0,-1], "c0": [1,0,0],
 //!   "polygon": [[x,y,z], …], "ngon": 16}, "point": [x,y,z], "normal": [x,y,z], "methods": ["all"]}`
 //! (nadir, c0, polygon, ngon and methods optional, with the defaults shown; polygon defaults to the
-//! file's luminous area). The answer, one line per query and in order, is
+//! file's luminous area; a query without `luminaire` or without its `position` puts the luminous
+//! centre at the origin in the file's own frame: nadir −Z, C0 along +X). The answer, one line per query and in order, is
 //! `{"illuminance_lx": {"<method>": lux, …}}` keyed by the method names as given ("all" = every method,
 //! [`Method::all`]), or `{"error": "line N: <field>: …"}`; the next line is answered either way.
 //! Photometry files are read once per path.
@@ -73,12 +74,16 @@ pub fn answer(line: &str, cache: &mut Cache) -> Result<String, String> {
         Some(other) => return Err(format!("photometry: expected a file path (string), got {}", short(other))),
         None => return Err("photometry: missing (a file path)".into()),
     };
+    let empty = serde_json::Map::new();
     let lo = match o.get("luminaire") {
         Some(Value::Object(m)) => m,
+        None | Some(Value::Null) => &empty,
         Some(other) => return Err(format!("luminaire: expected an object, got {}", short(other))),
-        None => return Err("luminaire: missing (an object with position, nadir, c0, polygon)".into()),
     };
-    let position = vec3(lo.get("position").ok_or("luminaire.position: missing")?, "luminaire.position")?;
+    let position = match lo.get("position") {
+        Some(x) => vec3(x, "luminaire.position")?,
+        None => DVec3::ZERO,
+    };
     let nadir = match lo.get("nadir") {
         Some(x) => vec3(x, "luminaire.nadir")?,
         None => DVec3::NEG_Z,
