@@ -110,6 +110,9 @@ pub fn utc_now() -> String {
     format!("{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z", rem / 3600, rem % 3600 / 60, rem % 60)
 }
 
+/// The commit of the checkout at `root` (`+dirty` with uncommitted changes to tracked files); in a copy
+/// without git (the device machine's working tree, scripts/device-bench.sh) the one the environment's
+/// `POLYLIGHT_COMMIT` names, which that script sets from the commit the binary was built from.
 fn git_commit(root: &Path) -> String {
     let run = |args: &[&str]| std::process::Command::new("git").args(args).current_dir(root).output().ok().filter(|o| o.status.success()).map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
     match run(&["rev-parse", "--short=12", "HEAD"]) {
@@ -117,7 +120,7 @@ fn git_commit(root: &Path) -> String {
             let dirty = run(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
             if dirty { format!("{h}+dirty") } else { h }
         }
-        None => "unknown".into(),
+        None => std::env::var("POLYLIGHT_COMMIT").ok().filter(|c| !c.trim().is_empty()).map(|c| c.trim().to_string()).unwrap_or_else(|| "unknown".into()),
     }
 }
 
