@@ -45,8 +45,16 @@ pub struct Luminaire {
     pub auto_model: std::sync::OnceLock<crate::shading::auto::Model>,
 }
 
+/// Largest world coordinate (m) of a luminaire's position and polygon: a pose farther from the origin
+/// keeps too few digits for its polygon (f64 here, f32 on the GPU) — 1000 km is any room's site.
+pub const MAX_COORD_M: f64 = 1e6;
+/// Smallest extent (m) of an explicit polygon: below it the polygon is a point to every method
+/// (use the file's point opening, a [`POINT_SQUARE_M`] square, instead).
+pub const MIN_POLYGON_M: f64 = 1e-6;
+
 fn fmt_v(v: DVec3) -> String {
-    format!("[{},{},{}]", v.x, v.y, v.z)
+    let f = |x: f64| if x != 0.0 && (x.abs() >= 1e7 || x.abs() < 1e-4) { format!("{x:e}") } else { format!("{x}") };
+    format!("[{},{},{}]", f(v.x), f(v.y), f(v.z))
 }
 
 fn check_vec(name: &str, v: DVec3) -> Result<(), String> {
@@ -56,6 +64,25 @@ fn check_vec(name: &str, v: DVec3) -> Result<(), String> {
     Ok(())
 }
 
+/// A finite point within [`MAX_COORD_M`] of the origin.
+fn check_point(name: &str, v: DVec3) -> Result<(), String> {
+    check_vec(name, v)?;
+    if v.abs().max_element() > MAX_COORD_M {
+        return Err(format!("{name} is {} (farther than {MAX_COORD_M:e} m from the origin)", fmt_v(v)));
+    }
+    Ok(())
+}
+
+/// A direction scaled so that its largest component is ±1 (its length then neither under- nor
+/// overflows); `None` for the zero vector.
+pub fn unit_direction(v: DVec3) -> Option<DVec3> {
+    let m = v.abs().max_element();
+    if !(m > 0.0) || !m.is_finite() {
+        return None;
+    }
+    Some((v / m).normalize())
+}
+
 impl Luminaire {
     /// Builds a luminaire.
     ///
@@ -63,8 +90,9 @@ impl Luminaire {
     /// cylinder, whose horizontal face is a rectangle) becomes a quad with extents
     /// `opening.extent_c0_m()` along c0 and `extent_c90_m()` along c90; a circle, ellipse, vertical
     /// cylinder, sphere or ellipsoid becomes a regular `ngon`-gon (0 = the default 16) inscribed in the
-    /// scaled ellipse so that its area equals the ellipse's π/4·l·w; a point (or a zero extent) becomes a
-    /// square of side [`POINT_SQUARE_M`] with a warning. A luminous height (box, cylinder, sphere) is not
+    /// scaled ellipse so that its area equals the ellipse's π/4·l·w; a point (both extents below
+    /// [`MIN_POLYGON_M`]) becomes a square of side [`POINT_SQUARE_M`], a line (one extent below it) a
+    /// strip of its length and that width, each with a warning. A luminous height (box, cylinder, sphere) is not
     /// modelled — the luminaire is its horizontal face — and says so in a warning.
     /// `Some(vertices)` = an explicit convex planar polygon in world space; every vertex must lie in the
     /// plane through `position` perpendicular to `nadir` within 1e-6 m + 1e-6 × the polygon's size
@@ -80,19 +108,16 @@ impl Luminaire {
         polygon: Option<Vec<DVec3>>,
         ngon: usize,
     ) -> Result<Luminaire, String> {
-        check_vec("luminaire.position", position)?;
+        check_point("luminaire.position", position)?;
         check_vec("luminaire.nadir", nadir)?;
         check_vec("luminaire.c0", c0)?;
-        let nl = nadir.length();
-        if !(nl > 1e-300) || !nl.is_finite() {
+        let Some(nadir_u) = unit_direction(nadir) else {
             return Err(format!("luminaire.nadir is {} (zero vector)", fmt_v(nadir)));
-        }
-        let nadir = nadir / nl;
-        let cl = c0.length();
-        if !(cl > 1e-300) || !cl.is_finite() {
+        };
+        let Some(c0u) = unit_direction(c0) else {
             return Err(format!("luminaire.c0 is {} (zero vector)", fmt_v(c0)));
-        }
-        let c0u = c0 / cl;
+        };
+        let nadir = nadir_u;
         let c0o = c0u - nadir * c0u.dot(nadir);
         if c0o.length() < 1e-6 {
             return Err(format!(
@@ -114,15 +139,23 @@ impl Luminaire {
                 };
                 let o = &photometry.opening;
                 let (ex, ey) = (o.extent_c0_m(), o.extent_c90_m());
-                let local: Vec<(f64, f64)> = if o.shape == OpeningShape::Point
-                    || !(ex > 0.0 && ey > 0.0 && ex.is_finite() && ey.is_finite())
-                {
+                let usable = |e: f64| e >= MIN_POLYGON_M && e.is_finite();
+                let local: Vec<(f64, f64)> = if o.shape == OpeningShape::Point || !(usable(ex) || usable(ey)) {
                     warnings.push(format!(
                         "the luminous area is a point ({} m x {} m); using a {} m square",
                         ex, ey, POINT_SQUARE_M
                     ));
                     let h = POINT_SQUARE_M / 2.0;
                     vec![(-h, -h), (h, -h), (h, h), (-h, h)]
+                } else if !(usable(ex) && usable(ey)) {
+                    // a line (an IES rectangle of zero width, a vertical circle seen from its nadir):
+                    // a strip of its length, POINT_SQUARE_M wide, so the near field keeps its extent
+                    let (a, b) = if usable(ex) { (ex / 2.0, POINT_SQUARE_M / 2.0) } else { (POINT_SQUARE_M / 2.0, ey / 2.0) };
+                    warnings.push(format!(
+                        "the luminous area has no width ({} m x {} m); using a {} m x {} m strip",
+                        ex, ey, 2.0 * a, 2.0 * b
+                    ));
+                    vec![(-a, -b), (a, -b), (a, b), (-a, b)]
                 } else {
                     match o.shape {
                         OpeningShape::Circle
@@ -165,7 +198,12 @@ impl Luminaire {
                     return Err(format!("luminaire.polygon has {} vertices; at least 3 are needed", v.len()));
                 }
                 for (i, p) in v.iter().enumerate() {
-                    check_vec(&format!("luminaire.polygon[{i}]"), *p)?;
+                    check_point(&format!("luminaire.polygon[{i}]"), *p)?;
+                }
+                // (the largest coordinate difference: a length would underflow for a tiny polygon)
+                let across = v.iter().map(|p| (*p - v[0]).abs().max_element()).fold(0.0, f64::max);
+                if across < MIN_POLYGON_M {
+                    return Err(format!("luminaire.polygon is {across:e} m across; at least {MIN_POLYGON_M:e} m is needed (a point source: leave the polygon out)"));
                 }
                 let size = v.iter().map(|p| (*p - v[0]).length()).fold(0.0, f64::max);
                 let tol = 1e-6 + 1e-6 * size;

@@ -68,6 +68,14 @@ fn circles_points_and_explicit_polygons() {
     p.opening.shape = OpeningShape::Point;
     let l = Luminaire::new(Arc::new(p), DVec3::ZERO, DVec3::NEG_Z, DVec3::X, None, 16).unwrap();
     assert!((l.area_m2 - 1e-4).abs() < 1e-15 && l.warnings.len() == 1, "{:?}", l.warnings);
+    // a line (an IES rectangle of zero width): a strip of its length, 1 cm wide, along C0
+    let line = Photometry::lambertian(1.0, 1.2, 0.0);
+    assert_eq!(line.opening.shape, OpeningShape::Rectangle);
+    let l = Luminaire::new(Arc::new(line), DVec3::ZERO, DVec3::NEG_Z, DVec3::Y, None, 16).unwrap();
+    assert!((l.area_m2 - 0.012).abs() < 1e-12, "{}", l.area_m2);
+    let ext = |d: DVec3| l.polygon.iter().map(|p| p.dot(d)).fold(f64::MIN, f64::max) * 2.0;
+    assert!((ext(DVec3::Y) - 1.2).abs() < 1e-12 && (ext(DVec3::X) - 0.01).abs() < 1e-12, "{:?}", l.polygon);
+    assert!(l.warnings.iter().any(|w| w.contains("strip")), "{:?}", l.warnings);
     // explicit polygon, clockwise seen from the nadir side: accepted and re-wound
     let tri = vec![DVec3::new(0.0, 0.0, 3.0), DVec3::new(0.0, 1.0, 3.0), DVec3::new(1.0, 0.0, 3.0)];
     let l = Luminaire::new(lam(), DVec3::new(0.3, 0.3, 3.0), DVec3::NEG_Z, DVec3::X, Some(tri), 16).unwrap();
@@ -101,6 +109,10 @@ fn bad_input_names_the_field() {
         ),
         (Luminaire::new(lam(), o, z, x, Some(vec![o, o, DVec3::X, DVec3::Y]), 16), "repeats"),
         (Luminaire::new(lam(), o, z, x, Some(vec![o, DVec3::new(f64::NAN, 0.0, 0.0), DVec3::Y]), 16), "luminaire.polygon[1]"),
+        // a pose too far out to keep its polygon's digits, a polygon too small to be one
+        (Luminaire::new(lam(), DVec3::new(1e300, 0.0, 0.0), z, x, None, 16), "luminaire.position is [1e300,0,0] (farther than"),
+        (Luminaire::new(lam(), o, z, x, Some(vec![DVec3::new(-1e200, 0.0, 0.0), DVec3::new(1e200, 0.0, 0.0), DVec3::new(0.0, 1e200, 0.0)]), 16), "luminaire.polygon[0]"),
+        (Luminaire::new(lam(), o, z, x, Some(vec![o, DVec3::new(1e-200, 0.0, 0.0), DVec3::new(0.0, 1e-200, 0.0)]), 16), "1e-200 m across"),
     ];
     for (i, (r, want)) in cases.into_iter().enumerate() {
         let e = err(r);
@@ -113,4 +125,21 @@ fn bad_input_names_the_field() {
     }).collect();
     let e = err(Luminaire::new(lam(), o, z, x, Some(star), 16));
     assert!(e.contains("luminaire.polygon"), "{e}");
+}
+
+#[test]
+fn directions_of_any_scale_are_directions() {
+    // a nadir or normal of tiny (or huge) length is still a direction: its length would underflow
+    let p = DVec3::new(0.1, 0.05, -1.0);
+    let a = Luminaire::new(lam(), DVec3::ZERO, DVec3::NEG_Z, DVec3::X, None, 16).unwrap();
+    let b = Luminaire::new(lam(), DVec3::ZERO, DVec3::new(0.0, 0.0, -1e-300), DVec3::new(1e300, 0.0, 0.0), None, 16).unwrap();
+    assert_eq!(a.nadir, b.nadir);
+    assert_eq!(a.c0, b.c0);
+    use polylight::shading::{self, Method};
+    for m in [Method::Cubature, Method::Reference, Method::Auto { tol_permille: 10 }] {
+        let e = shading::illuminance(m, &a, p, DVec3::Z);
+        assert!(e > 0.0);
+        assert_eq!(shading::illuminance(m, &a, p, DVec3::new(0.0, 0.0, 1e-300)), e, "{}", m.label());
+        assert_eq!(shading::illuminance(m, &a, p, DVec3::new(0.0, 0.0, 1e300)), e, "{}", m.label());
+    }
 }

@@ -373,10 +373,12 @@ pub fn illuminance_scene(lums: &[(&Luminaire, f64)], point: DVec3, normal: DVec3
 /// [`illuminance_scene`] at tolerance `tol`, with the tiers it used.
 pub fn illuminance_scene_tol(lums: &[(&Luminaire, f64)], point: DVec3, normal: DVec3, tol: f64) -> (f64, Stats) {
     let mut st = Stats::default();
-    if !point.is_finite() || !normal.is_finite() || !(normal.length() > 0.0) {
+    if !point.is_finite() {
         return (0.0, st);
     }
-    let n = normal.normalize();
+    let Some(n) = crate::luminaire::unit_direction(normal) else {
+        return (0.0, st);
+    };
     // pass 1: point estimates, culling by the bound against the running sum
     let mut pre: Vec<Option<f64>> = Vec::with_capacity(lums.len());
     let mut sum = 0.0;
