@@ -14,26 +14,9 @@ pub fn photometry(cs: Vec<f64>, gs: Vec<f64>, len_m: f64, wid_m: f64, f: impl Fn
             candela.push(f(c, g));
         }
     }
-    Photometry {
-        format: Format::Ldt,
-        version: "synthetic".into(),
-        manufacturer: "test".into(),
-        luminaire: "synthetic".into(),
-        metadata: vec![],
-        symmetry: if cs.len() == 1 { Symmetry::Rotational } else { Symmetry::None },
-        file_c_planes: cs.len(),
-        file_gamma_angles: gs.len(),
-        c_angles: cs,
-        gamma_angles: gs,
-        candela,
-        opening: LuminousOpening { shape: OpeningShape::Rectangle, length_m: len_m, width_m: wid_m, height_m: 0.0, heights_c_m: None, length_axis: LengthAxis::C0 },
-        lamps: vec![],
-        absolute: true,
-        stated_flux_lm: None,
-        lamp_flux_lm: None,
-        lor_percent: None,
-        warnings: vec![],
-    }
+    let mut p = Photometry::from_grid(cs, gs, candela, len_m, wid_m).expect("a valid synthetic grid");
+    p.manufacturer = "test".into();
+    p
 }
 
 /// A Lambertian emitter I(γ) = I0·cos γ (downward only), 1° steps.
