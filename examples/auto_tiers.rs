@@ -14,7 +14,6 @@ fn main() {
     let lums: Vec<(&Luminaire, f64)> = sc.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
     for l in &base.luminaires {
         let (d, u) = l.luminaire.photometry.max_cd_down_up();
-        println!("{:?}", auto::model(&l.luminaire));
         println!("{}: down {:.1}% max down {d:.0} up {u:.0} cd, size {:.2} m", l.photometry_path, 100.0 * l.luminaire.photometry.downward_fraction(), l.luminaire.diameter());
     }
     let sz = sc.room.size;
@@ -35,11 +34,12 @@ fn main() {
                     st.point += s.point;
                     st.gauss4 += s.gauss4;
                     st.near += s.near;
+                    st.near2 += s.near2;
                     st.clipped += s.clipped;
                 }
             }
             let px = (n * n) as f64;
-            println!("tol {tol} {name:8}: per pixel used {:.1} point {:.1} gauss4 {:.2} near {:.2} clipped {:.2}", st.used as f64 / px, st.point as f64 / px, st.gauss4 as f64 / px, st.near as f64 / px, st.clipped as f64 / px);
+            println!("tol {tol} {name:8}: per pixel used {:.1} point {:.1} gauss4 {:.2} near {:.2} (two levels {:.2}) clipped {:.2}", st.used as f64 / px, st.point as f64 / px, st.gauss4 as f64 / px, st.near as f64 / px, st.near2 as f64 / px, st.clipped as f64 / px);
         }
     }
     let (device, queue, _) = polylight::gpu::native::headless_device().unwrap();
@@ -61,9 +61,10 @@ fn main() {
             st.point += s.point;
             st.gauss4 += s.gauss4;
             st.near += s.near;
+            st.near2 += s.near2;
             st.clipped += s.clipped;
         }
         let f = px as f64;
-        println!("tol {tol} view ({px} px): per pixel used {:.2} point {:.2} gauss4 {:.2} near {:.3} clipped {:.3}", st.used as f64 / f, st.point as f64 / f, st.gauss4 as f64 / f, st.near as f64 / f, st.clipped as f64 / f);
+        println!("tol {tol} view ({px} px): per pixel used {:.2} point {:.2} gauss4 {:.2} near {:.3} (two levels {:.3}) clipped {:.3}", st.used as f64 / f, st.point as f64 / f, st.gauss4 as f64 / f, st.near as f64 / f, st.near2 as f64 / f, st.clipped as f64 / f);
     }
 }

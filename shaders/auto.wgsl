@@ -1,17 +1,19 @@
 // `auto` (twin of src/shading/auto.rs; issue 6): a point-light pre-pass over every luminaire gives
 // each one's share e_i of the pixel's illuminance E; luminaire i may then err by
 // a_i = tol·E/(e_i·√n) of its own value (n luminaires with e_i > 0: independent errors of tol·E/√n
-// add up to an RMS of tol·E), and gets the first tier whose measured k(τ) ≤ k = |p − c|/s for the
-// largest τ ≤ a_i: point (its pre-pass value), gauss4 (four nodes c ± αe₁ ± βe₂, weights ¼), else
-// cubature-adaptive with one level. e_i = 0 (centre below the horizon or no light towards p): skipped
-// when the bound B (auto_bound below) is within the allowance tol·E/√n; the clipped point (the polygon clipped by p's tangent plane as a point light
-// at its centroid with the share A_c/A) when the centre is behind p's horizon and the point's k(τ) ≤ k
-// for the τ of allowance/B; else the near-field tier.
+// add up to an RMS of tol·E), and gets the tier its measured model gives for the cell of
+// k = |p − c|/s, its elevation bin and the largest τ ≤ a_i: the cheapest within τ, else the most
+// accurate, of point (its pre-pass value), gauss4 (four nodes c ± αe₁ ± βe₂, weights ¼) and
+// cubature-adaptive with one level or with two (two closer than the model's grid).
+// e_i = 0 (centre below the horizon or no light towards p): skipped when the bound B (auto_bound
+// below) is within the allowance tol·E/√n; the clipped point (the polygon clipped by p's tangent
+// plane as a point light at its centroid with the share A_c/A) when the centre is behind p's horizon
+// and the model gives the point for the τ of allowance/B; else the near-field tier (one level).
 // Pre-pass culling: a luminaire whose bound is below AUTO_CULL of the sum so far is skipped.
-// The model per luminaire (Lum.auto_k[(side·3 + bin)·2 + tier], τ = 1, 3, 10, 30 %) is measured on the CPU
+// The model per luminaire (Lum.auto_t, types.wgsl) is measured on the CPU
 // (shading::auto::measure_model). Composition (src/gpu/shaders.rs): point.wgsl and
 // cubature_adaptive.wgsl come before this file with their `method_illuminance` renamed to
-// point_illuminance / adaptive_illuminance, METHOD_VARIANT = 1 (one level); no illum_main.
+// point_illuminance / adaptive_illuminance and their levels read from `auto_levels` (below); no illum_main.
 //
 // Execution: three passes per band of rows and group of ≤ 32 luminaires (src/gpu/mod.rs,
 // `Renderer::dispatch_auto`), not one kernel with a branch per tier. `auto_classify` (per pixel)
@@ -113,7 +115,13 @@ fn auto_clipped_point(li: u32, p: vec3f, n: vec3f) -> f32 {
     return point_light(li, qy, c / w, min(abs(w) / area, 1.0));
 }
 
-// The tier (0 point, 1 gauss4, 2 near field) for an allowed relative error a (shading::auto::tier).
+// cubature-adaptive's levels in the near-field pass (its METHOD_VARIANT in this composition).
+var<private> auto_levels: u32 = 1u;
+const AUTO_K0: f32 = 0.25;  // shading::auto::K0
+const AUTO_CELLS: u32 = 17u; // shading::auto::CELLS
+
+// The tier (0 point, 1 gauss4, 2 near field with one level, 4 with two; 3 is the clipped point's,
+// chosen by the caller) for an allowed relative error a (shading::auto::tier).
 fn auto_tier(li: u32, p: vec3f, a: f32) -> u32 {
     let d = p - lums[li].centroid.xyz;
     let dl = length(d);
@@ -142,25 +150,27 @@ fn auto_tier(li: u32, p: vec3f, a: f32) -> u32 {
     } else if (a >= 0.03) {
         t = 1u;
     }
-    if (k >= lums[li].auto_k[b * 2u][t]) {
-        return 0u;
+    // the distance cell (shading::auto::cell); closer than the grid: two levels
+    if (!(k >= AUTO_K0)) {
+        return 4u;
     }
-    if (k >= lums[li].auto_k[b * 2u + 1u][t]) {
-        return 1u;
-    }
-    return 2u;
+    let cell = min(u32(floor(2.0 * log2(k / AUTO_K0))), AUTO_CELLS - 1u);
+    let w = (b * 4u + t) * 2u + cell / 16u;
+    let code = (lums[li].auto_t[w / 4u][w % 4u] >> (2u * (cell % 16u))) & 3u;
+    return select(code, 4u, code == 3u);
 }
 
 // The work lists of one band and luminaire group: n1, n2, n3 the lengths of the gauss4, near-field
 // and clipped-point lists; items[0, cap) the gauss4 list, items[cap, 2·cap) the near-field list,
 // items[2·cap, 3·cap) the clipped-point list (cap = a third of the array), each item (pixel index,
-// bit mask of the group's luminaires in that tier).
+// bit mask of the group's luminaires in that tier, in the near-field list the mask of those of them
+// with two levels, 0).
 struct AutoWork {
     n1: atomic<u32>,
     n2: atomic<u32>,
     n3: atomic<u32>,
     pad0: u32,
-    items: array<vec2u>,
+    items: array<vec4u>,
 };
 @group(0) @binding(7) var<storage, read_write> auto_work: AutoWork;
 // Indirect dispatch sizes: [0..3) the gauss4 pass, [4..7) the near-field pass, [8..11) the
@@ -202,6 +212,7 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
     var m1 = 0u;
     var m2 = 0u;
     var m3 = 0u;
+    var m4 = 0u;
     for (var i = l0; i < l1; i = i + 1u) {
         let ei = auto_e[lix * AUTO_GROUP + (i - l0)];
         let dim = lums[i].pos.w;
@@ -240,6 +251,9 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
             m3 = m3 | bit;
         } else {
             m2 = m2 | bit;
+            if (tier == 4u) {
+                m4 = m4 | bit;
+            }
         }
     }
     accum[idx] = accum[idx] + acc;
@@ -247,19 +261,19 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
     if (m1 != 0u) {
         let k = atomicAdd(&auto_work.n1, 1u);
         if (k < cap) {
-            auto_work.items[k] = vec2u(idx, m1);
+            auto_work.items[k] = vec4u(idx, m1, 0u, 0u);
         }
     }
     if (m2 != 0u) {
         let k = atomicAdd(&auto_work.n2, 1u);
         if (k < cap) {
-            auto_work.items[cap + k] = vec2u(idx, m2);
+            auto_work.items[cap + k] = vec4u(idx, m2, m4, 0u);
         }
     }
     if (m3 != 0u) {
         let k = atomicAdd(&auto_work.n3, 1u);
         if (k < cap) {
-            auto_work.items[2u * cap + k] = vec2u(idx, m3);
+            auto_work.items[2u * cap + k] = vec4u(idx, m3, 0u, 0u);
         }
     }
 }
@@ -279,9 +293,9 @@ fn auto_dispatch_args() {
     auto_args[10] = 1u;
 }
 
-// Item k of a list (tier 1 gauss4, 2 near field, 3 clipped point): (pixel index, luminaire mask);
-// mask 0 past its end.
-fn auto_item(k: u32, tier: u32) -> vec2u {
+// Item k of a list (tier 1 gauss4, 2 near field, 3 clipped point): (pixel index, luminaire mask,
+// two-level mask, 0); masks 0 past its end.
+fn auto_item(k: u32, tier: u32) -> vec4u {
     let cap = arrayLength(&auto_work.items) / 3u;
     if (tier == 1u) {
         if (k < min(atomicLoad(&auto_work.n1), cap)) {
@@ -294,11 +308,11 @@ fn auto_item(k: u32, tier: u32) -> vec2u {
     } else if (k < min(atomicLoad(&auto_work.n3), cap)) {
         return auto_work.items[2u * cap + k];
     }
-    return vec2u(0u, 0u);
+    return vec4u(0u);
 }
 
-// The listed pixel k of tier `tier`'s list (1 gauss4, 2 near field — cubature-adaptive, one level —,
-// 3 clipped point): its luminaires of that tier, dimmed and sanitised, added to its accumulator. Each
+// The listed pixel k of tier `tier`'s list (1 gauss4, 2 near field — cubature-adaptive, one level or,
+// for the luminaires of the item's second mask, two —, 3 clipped point): its luminaires of that tier, dimmed and sanitised, added to its accumulator. Each
 // entry point below passes its tier as a constant, so once the call is inlined it holds only its own
 // tier's code (see the execution note above).
 fn auto_list_pass(k: u32, tier: u32) {
@@ -309,7 +323,8 @@ fn auto_list_pass(k: u32, tier: u32) {
     var m = it.y;
     var acc = 0.0;
     while (m != 0u) {
-        let li = frame.lrange.x + firstTrailingBit(m);
+        let bi = firstTrailingBit(m);
+        let li = frame.lrange.x + bi;
         m = m & (m - 1u);
         var v = 0.0;
         if (tier == 1u) {
@@ -317,6 +332,7 @@ fn auto_list_pass(k: u32, tier: u32) {
         } else if (tier == 3u) {
             v = auto_clipped_point(li, p, n);
         } else {
+            auto_levels = select(1u, 2u, ((it.z >> bi) & 1u) != 0u);
             v = adaptive_illuminance(li, p, n, &rng);
         }
         if (v > 0.0 && v < 3.0e38) {

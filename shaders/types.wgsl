@@ -26,7 +26,7 @@ struct Lum {
     centroid: vec4f, // area centroid of the polygon; w = light-plane guard ε (shading::plane_eps)
     gauss_u: vec4f,  // auto's gauss4 node offsets α e₁, β e₂ (shading::auto::gauss_axes); gauss_u.w = circumradius (auto_bound)
     gauss_v: vec4f,
-    auto_k: array<vec4f, 12>, // auto's model: [(side·3 + bin)·2 + tier] = k(τ), τ = 1, 3, 10, 30 % (shading::auto::Model)
+    auto_t: array<vec4u, 12>, // auto's model (shading::auto::Model): word ((side·3 + bin)·4 + τ)·2 + h, τ = 1, 3, 10, 30 %, holds 2-bit tier codes of distance cells 16h … 16h + 15
     verts: array<vec4f, 32>, // world polygon, convex, planar
 };
 

@@ -125,8 +125,9 @@ fn auto_matches_cpu_and_culls() {
     let (e, used) = auto::illuminance_scene(&lums, desk, glam::DVec3::Z);
     assert!(used < lums.len(), "nothing culled at the desk ({used} of {})", lums.len());
     // culling and the budget together stay within the tolerance of the near-field tier everywhere
-    // (4 cm under a luminaire that tier itself is the accuracy limit)
-    let full: f64 = lums.iter().map(|(l, d)| d * shading::illuminance(Method::CubatureAdaptive { levels: auto::NEAR_LEVELS }, l, desk, glam::DVec3::Z)).sum();
+    // (4 cm under a luminaire — closer than the model's grid, so two levels — that tier itself is the
+    // accuracy limit)
+    let full: f64 = lums.iter().map(|(l, d)| d * shading::illuminance(Method::CubatureAdaptive { levels: auto::NEAR2_LEVELS }, l, desk, glam::DVec3::Z)).sum();
     assert!((full - e).abs() <= auto::TOLERANCE * full, "auto {e} vs cubature-adaptive {full}");
     let mut chosen = std::collections::HashSet::new();
     for x in [2.1, 3.0, 5.0, 9.0, 20.0, 29.0] {
@@ -134,16 +135,19 @@ fn auto_matches_cpu_and_culls() {
             chosen.insert(auto::choose(l, glam::DVec3::new(x, 1.4, 0.75)).name());
         }
     }
-    assert!(chosen.contains("point") && chosen.contains("gauss4") && chosen.contains("cubature-adaptive"), "auto chose only {chosen:?}");
-    // the measured model: a looser τ never needs a larger distance; every tier reaches 30 % somewhere
+    assert!(chosen.contains("point") && chosen.contains("gauss4") && chosen.iter().any(|c| c.starts_with("cubature-adaptive")), "auto chose only {chosen:?}");
+    // the measured model: a looser τ never takes a dearer tier; on the nadir side every bin ends
+    // with the point at 30 %
     for (l, _) in &lums {
         let m = auto::model(l);
-        for (side, bins) in m.k.iter().enumerate() {
-            for bin in bins {
-                for tier in bin {
-                    assert!(tier.windows(2).all(|w| w[1] <= w[0]), "{m:?}");
-                    // the lit side is modelled (these test photometries send no light upwards)
-                    assert!(side == 1 || tier[3].is_finite(), "{m:?}");
+        for side in 0..2 {
+            for bin in 0..3 {
+                for cell in 0..auto::CELLS {
+                    let codes: Vec<u32> = (0..4).map(|t| m.get(side, bin, t, cell).code()).collect();
+                    assert!(codes.windows(2).all(|w| w[1] <= w[0]), "side {side} bin {bin} cell {cell}: {codes:?}");
+                }
+                if side == 0 {
+                    assert_eq!(m.get(side, bin, 3, auto::CELLS - 1), auto::Tier::Point, "bin {bin}");
                 }
             }
         }

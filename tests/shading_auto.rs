@@ -62,10 +62,15 @@ fn auto_stays_within_its_budget_on_the_work_surfaces() {
                     // own error as a margin)
                     worst = worst.max((e - r).abs() / r);
                 } else if r > 1.0 {
-                    // the ceiling just above suspended luminaires: the near-field tier's own accuracy
-                    // is the limit there, so auto must agree with that tier everywhere within 2 %
+                    // the ceiling just above suspended luminaires: no tier need be within 1 % there,
+                    // (auto takes the most accurate where none is, as the model measured it), so auto
+                    // must be within the work surfaces' bound or within 2 % of the better near-field
+                    // tier's own error
                     let near: f64 = lums.iter().map(|(l, d)| d * shading::illuminance(Method::CubatureAdaptive { levels: auto::NEAR_LEVELS }, l, p, n)).sum();
-                    assert!((e - near).abs() / near < 0.02, "ceiling {p}: {e} vs near tier {near} (reference {r})");
+                    let near2: f64 = lums.iter().map(|(l, d)| d * shading::illuminance(Method::CubatureAdaptive { levels: auto::NEAR2_LEVELS }, l, p, n)).sum();
+                    eprintln!("ceiling {p}: auto {:.4}, near-field tiers {:.4} / {:.4} (relative errors)", (e - r) / r, (near - r) / r, (near2 - r) / r);
+                    let best = (near - r).abs().min((near2 - r).abs());
+                    assert!((e - r).abs() <= (best + 0.02 * r).max(0.015 * r), "ceiling {p}: {e} vs near-field tiers {near} / {near2} (reference {r})");
                 }
             }
         }
@@ -221,4 +226,50 @@ fn no_allowance_no_clipped_point() {
         }
     }
     assert!(checked >= 6, "only {checked} poses");
+}
+
+#[test]
+fn where_no_tier_is_within_the_tolerance_auto_takes_the_most_accurate() {
+    // tight_focused.ies (a narrow beam) one to three sizes away: no tier is within 1 %, and the
+    // cubature's vertex and foot nodes err far more than four Gauss nodes across the beam's edge. The
+    // single-luminaire `auto` (allowed 1 %) must come close to the best tier's error, not take the
+    // one-level near tier as if it were exact (what the model of distance thresholds did).
+    let ph = Arc::new(polylight::photometry::Photometry::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tight_focused.ies")).unwrap());
+    let l = Luminaire::new(ph, DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, DVec3::X, None, 16).unwrap();
+    let (s, c) = (l.diameter(), l.centroid());
+    let mut se = [0.0f64; 5]; // auto, point, gauss4, one level, two levels
+    let mut n = 0;
+    for k in [1.5f64, 2.2, 3.0] {
+        for el in [55.0f64, 70.0, 85.0] {
+            for phi in [0.0f64, 30.0, 60.0, 90.0] {
+                let (sa, ca) = el.to_radians().sin_cos();
+                let (sp, cp) = phi.to_radians().sin_cos();
+                let d = (l.c0 * cp + l.c90 * sp) * ca + l.nadir * sa;
+                let (p, nn) = (c + d * (k * s), -d);
+                let r = shading::illuminance(Method::Reference, &l, p, nn);
+                if !(r > 0.0) {
+                    continue;
+                }
+                let q = Query::new(&l, p, nn).unwrap();
+                let v = [
+                    shading::illuminance(Method::Auto { tol_permille: 10 }, &l, p, nn),
+                    shading::point::eval(&q),
+                    auto::gauss4(&q),
+                    shading::illuminance(Method::CubatureAdaptive { levels: 1 }, &l, p, nn),
+                    shading::illuminance(Method::CubatureAdaptive { levels: 2 }, &l, p, nn),
+                ];
+                for (e, x) in se.iter_mut().zip(v) {
+                    *e += ((x - r) / r).powi(2);
+                }
+                n += 1;
+            }
+        }
+    }
+    let rms = se.map(|e| (e / n as f64).sqrt());
+    eprintln!("RMS relative error over {n} points: auto {:.4}, point {:.4}, gauss4 {:.4}, one level {:.4}, two levels {:.4}", rms[0], rms[1], rms[2], rms[3], rms[4]);
+    let best = rms[1..].iter().copied().fold(f64::INFINITY, f64::min);
+    assert!(n >= 30, "{n} points");
+    assert!(best > 0.01, "a tier is within 1 % here ({best}): the case tests nothing");
+    assert!(rms[0] <= 1.25 * best, "auto {} against the best tier's {best}", rms[0]);
+    assert!(rms[0] <= 0.6 * rms[3], "auto {} not well below the one-level tier's {}", rms[0], rms[3]);
 }

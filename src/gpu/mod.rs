@@ -82,7 +82,9 @@ struct LumU {
     /// method is `auto` ([`Renderer::fill_auto`]), zero otherwise.
     gauss_u: [f32; 4],
     gauss_v: [f32; 4],
-    auto_k: [[f32; 4]; 12],
+    /// `auto`'s model ([`crate::shading::auto::Model`]): word ((side·3 + bin)·4 + τ)·2 + h holds the
+    /// cells' 2-bit tier codes, cells 16h … 16h + 15.
+    auto_t: [[u32; 4]; 12],
     verts: [[f32; 4]; MAX_VERTS],
 }
 
@@ -162,7 +164,7 @@ pub struct Renderer {
     gloss_bgl: wgpu::BindGroupLayout,
     gloss_layout: wgpu::PipelineLayout,
     /// `auto`'s layout (illum's 0–6 + its work lists 7 and indirect sizes 8; shaders/auto.wgsl), the
-    /// lists (header + 3 × `auto_cap` items of 8 bytes) and the indirect dispatch sizes.
+    /// lists (header + 3 × `auto_cap` items of 16 bytes) and the indirect dispatch sizes.
     auto_bgl: wgpu::BindGroupLayout,
     auto_layout: wgpu::PipelineLayout,
     auto_work: wgpu::Buffer,
@@ -389,7 +391,7 @@ impl Renderer {
     /// `auto`'s work lists for `cap` pixels per dispatch (shaders/auto.wgsl `AutoWork`).
     fn make_auto_work(device: &wgpu::Device, cap: u32) -> wgpu::Buffer {
         let usage = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST;
-        device.create_buffer(&wgpu::BufferDescriptor { label: Some("auto work lists"), size: 16 + 24 * cap as u64, usage, mapped_at_creation: false })
+        device.create_buffer(&wgpu::BufferDescriptor { label: Some("auto work lists"), size: 16 + 48 * cap as u64, usage, mapped_at_creation: false })
     }
 
     fn make_pixel_buffers(device: &wgpu::Device, w: u32, h: u32) -> (wgpu::Buffer, wgpu::Buffer, wgpu::Buffer, wgpu::Buffer) {
@@ -538,7 +540,7 @@ impl Renderer {
                 centroid: v4(l.centroid(), crate::shading::plane_eps(l) as f32),
                 gauss_u: [0.0; 4],
                 gauss_v: [0.0; 4],
-                auto_k: [[0.0; 4]; 12],
+                auto_t: [[0; 4]; 12],
                 verts,
             });
         }
@@ -599,8 +601,12 @@ impl Renderer {
             let m = crate::shading::auto::model(l);
             for side in 0..2 {
                 for bin in 0..3 {
-                    for tier in 0..2 {
-                        u.auto_k[(side * 3 + bin) * 2 + tier] = m.k[side][bin][tier].map(|k| k.min(1e30) as f32);
+                    for tau in 0..4 {
+                        // the 34 bits of the cells as two words (types.wgsl)
+                        let bits = m.tiers[side][bin][tau];
+                        let w = ((side * 3 + bin) * 4 + tau) * 2;
+                        u.auto_t[w / 4][w % 4] = bits as u32;
+                        u.auto_t[(w + 1) / 4][(w + 1) % 4] = (bits >> 32) as u32;
                     }
                 }
             }

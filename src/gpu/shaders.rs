@@ -100,7 +100,7 @@ pub fn compose(m: Method) -> Result<String, String> {
     let (_, src, variant) = method_source(m).ok_or_else(|| format!("method '{}' has no WGSL twin yet", m.name()))?;
     if let Method::Auto { tol_permille } = m {
         // auto.wgsl dispatches to two methods (and its own gauss4): their files with
-        // `method_illuminance` renamed (variant 1 = cubature-adaptive's one level).
+        // `method_illuminance` renamed, cubature-adaptive's levels from auto.wgsl's `auto_levels`.
         let ren = |src: &str, to: &str| src.replace("fn method_illuminance(", &format!("fn {to}("));
         // Its own entry points (auto_classify, auto_dispatch_args, auto_gauss, auto_near), no illum_main.
         return Ok(format!(
@@ -108,7 +108,7 @@ pub fn compose(m: Method) -> Result<String, String> {
             common(false),
             tol_permille as f32 * 1e-3,
             ren(POINT, "point_illuminance"),
-            ren(CUBATURE_ADAPTIVE, "adaptive_illuminance")
+            ren(CUBATURE_ADAPTIVE, "adaptive_illuminance").replace("METHOD_VARIANT", "auto_levels")
         ));
     }
     Ok(format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{src}\n{ILLUM_MAIN}", common(m == Method::Reference)))

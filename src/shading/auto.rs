@@ -1,6 +1,6 @@
 //! `auto`: model no more than a scene needs (issue 6, item 3). Per pixel, a point-light pre-pass over
 //! every luminaire gives each one's share of the pixel's illuminance; a luminaire is then refined only
-//! as far as its share of the error budget requires, by the cheapest of three tiers that its own
+//! as far as its share of the error budget requires, by the cheapest of four tiers that its own
 //! measured error model says is accurate enough there.
 //!
 //! # Tiers
@@ -14,7 +14,8 @@
 //!    (size/d)²: against `reference` (examples/auto_lod.rs, CURVES=1), two office profiles at
 //!    k = d/size = 1.5 give RMS errors of 0.3 % (gauss4) vs 7 % (point) and 0.4–1.2 % for
 //!    `cubature-adaptive` — better than the near-field methods from k ≈ 1.5 on, at a third of the cost.
-//! 3. `cubature-adaptive` (one level) for the near field, where no point rule holds.
+//! 3. `cubature-adaptive` with one level, then 4. with two (its default) for the near field, where no
+//!    point rule holds.
 //!
 //! and, for a luminaire whose photometric centre lies behind p's horizon (n·(c − p) ≤ 0, so its
 //! point estimate is 0) while part of its polygon is in front of it, the
@@ -28,12 +29,18 @@
 //! the point's model admits at the pose.
 //!
 //! # The error model (per luminaire, measured)
-//! [`measure_model`] evaluates `point` and `gauss4` against `reference` (to 10⁻³) at k on a log grid
-//! from 1 to 64 and at 9 directions in each of three elevation bins (0–20°, 20–50°, 50–90° from the
-//! light plane), on each side of the light plane that receives light, normal facing the centre. For
-//! τ ∈ [`TAUS`] it records k_M(τ, bin): the smallest grid k from which on M's RMS relative error over
-//! the bin's lit directions (E > 1 % of the largest) stays within τ (∞ when it never does). It depends
-//! on the profile and the polygon's shape, not the pose, and is cached per (photometry, shape).
+//! [`measure_model`] evaluates every tier against `reference` (to 10⁻³) at the distances k = |p − c|/size
+//! of [`k_grid`] (0.25 to 64, steps of √2) and at 9 directions in each of three elevation bins (0–20°,
+//! 20–50°, 50–90° from the light plane), on each side of the light plane that receives light, normal
+//! facing the centre: the RMS relative error e_M(k) of tier M over the bin's lit directions (E > 1 % of
+//! the largest). A cell of distances [k_j, k_j+1) takes e_M = max(e_M(k_j), e_M(k_j+1)) (the last, k ≥ 64,
+//! its own), and for τ ∈ [`TAUS`] the cheapest tier whose e_M ≤ max(τ, min_M e_M): the cheapest within
+//! τ, or where none is, the most accurate (a looser τ never picks a dearer tier). Closer than k = 0.25
+//! the two-level tier. The near-field tiers are no better everywhere: for a profile with a sharp
+//! cut-off (rtappl_LINETIK-S, tight_focused.ies) four Gauss nodes beat the cubature's vertex and foot
+//! nodes from k ≈ 1 on (e.g. 2.8 % against 19 % at k = 2, 20–50°), and one level misses 1 % where two
+//! meet it. It depends on the profile and the polygon's shape, not the pose, and is cached per
+//! (photometry, shape).
 //!
 //! # The budget (per pixel)
 //! With eᵢ the point estimates (dimming included), E = Σ eᵢ and n the number of luminaires with eᵢ > 0,
@@ -73,20 +80,42 @@ pub const DEFAULT_PERMILLE: u32 = 10;
 pub const MAX_PERMILLE: u32 = 500;
 /// Fraction of the illuminance so far below which a luminaire's bound culls it.
 pub const CULL_FRACTION: f64 = 2e-4;
-/// Levels of the near-field tier.
+/// Levels of the near-field tiers: [`Tier::Near`] one, [`Tier::Near2`] two (`cubature-adaptive`'s default).
 pub const NEAR_LEVELS: u32 = 1;
+pub const NEAR2_LEVELS: u32 = 2;
+/// Cells of the model's distance grid ([`k_grid`]).
+pub const CELLS: usize = 17;
 /// The error levels of the model.
 pub const TAUS: [f64; 4] = [0.01, 0.03, 0.1, 0.3];
 /// Upper elevation bounds (degrees from the light plane) of the model's bins.
 pub const BINS_DEG: [f64; 3] = [20.0, 50.0, 90.0];
 
-/// A luminaire's measured error model: `k[side][bin][tier][tau]` = the distance (× size) from which
-/// tier (0 point, 1 gauss4) stays within TAUS[tau] in that elevation bin on that side of the light
-/// plane (0 the nadir side, 1 the other); ∞ for never.
+/// A luminaire's measured error model (module comment): `tiers[side][bin][tau]` holds 2 bits per cell
+/// of distances (cell j in bits 2j, 2j + 1; [`cell`]) — the tier's [`Tier::code`] — in that elevation
+/// bin on that side of the light plane (0 the nadir side, 1 the other), for the error level TAUS[tau].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model {
-    pub k: [[[[f64; 4]; 2]; 3]; 2],
+    pub tiers: [[[u64; 4]; 3]; 2],
 }
+
+impl Model {
+    /// The tier for (side, bin, tau index, distance cell).
+    pub fn get(&self, side: usize, bin: usize, tau: usize, cell: usize) -> Tier {
+        Tier::from_code(((self.tiers[side][bin][tau] >> (2 * cell)) & 3) as u32)
+    }
+}
+
+/// The cell of distance k (× size) in [`k_grid`]: j for k in [k_j, k_j+1), the last for k ≥ 64;
+/// `None` closer than the grid's first distance.
+pub fn cell(k: f64) -> Option<usize> {
+    if !(k >= K0) {
+        return None;
+    }
+    Some(((2.0 * (k / K0).log2()).floor() as usize).min(CELLS - 1))
+}
+
+/// The model's first distance (× size).
+pub const K0: f64 = 0.25;
 
 /// The tier `auto` uses.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -95,7 +124,10 @@ pub enum Tier {
     Gauss4,
     /// The clipped point (module comment): the centre behind the horizon, the polygon partly in front.
     Clipped,
+    /// `cubature-adaptive` with [`NEAR_LEVELS`].
     Near,
+    /// `cubature-adaptive` with [`NEAR2_LEVELS`].
+    Near2,
 }
 
 impl Tier {
@@ -104,8 +136,22 @@ impl Tier {
             Tier::Point => "point",
             Tier::Gauss4 => "gauss4",
             Tier::Clipped => "clipped-point",
-            Tier::Near => "cubature-adaptive",
+            Tier::Near => "cubature-adaptive:1",
+            Tier::Near2 => "cubature-adaptive",
         }
+    }
+    /// The model's code of the tiers it chooses between, in order of cost (0 point, 1 gauss4, 2 near,
+    /// 3 near with two levels); the clipped point has none (it is not in the model).
+    pub fn code(&self) -> u32 {
+        match self {
+            Tier::Point => 0,
+            Tier::Gauss4 => 1,
+            Tier::Near | Tier::Clipped => 2,
+            Tier::Near2 => 3,
+        }
+    }
+    fn from_code(c: u32) -> Tier {
+        [Tier::Point, Tier::Gauss4, Tier::Near, Tier::Near2][c.min(3) as usize]
     }
 }
 
@@ -147,8 +193,9 @@ pub fn gauss4(q: &Query) -> f64 {
     q.point_light(c + u + v, 0.25) + q.point_light(c + u - v, 0.25) + q.point_light(c - u + v, 0.25) + q.point_light(c - u - v, 0.25)
 }
 
-fn k_grid() -> Vec<f64> {
-    (0..13).map(|i| 64f64.powf(i as f64 / 12.0)).collect()
+/// The model's distances k = |p − c|/size: 0.25·√2^j, j = 0 … 16 (0.25 to 64).
+pub fn k_grid() -> [f64; CELLS] {
+    std::array::from_fn(|j| K0 * 2f64.powf(j as f64 / 2.0))
 }
 
 /// The clipped point (module comment, tier list) at a prepared query: 0 when nothing of the polygon
@@ -168,10 +215,11 @@ pub fn measure_model(lum: &Luminaire) -> Model {
     let s = lum.diameter();
     let c = lum.centroid();
     let (down, up) = lum.max_cd_down_up;
-    let mut model = Model { k: [[[[f64::INFINITY; 4]; 2]; 3]; 2] };
+    // no light on a side: nothing to model (the bound culls it; the near tier otherwise)
+    let near_everywhere = (0..CELLS).fold(0u64, |w, j| w | (u64::from(Tier::Near.code()) << (2 * j)));
+    let mut model = Model { tiers: [[[near_everywhere; 4]; 3]; 2] };
     for (side, sign) in [(0usize, 1.0f64), (1, -1.0)] {
         if !([down, up][side] > 0.0) {
-            // no light on this side: nothing to model (the bound culls it; the near tier otherwise)
             continue;
         }
         let mut lo = 0.0;
@@ -184,34 +232,38 @@ pub fn measure_model(lum: &Luminaire) -> Model {
                     dirs.push((lum.c0 * cp + lum.c90 * sp) * ca + lum.nadir * (sign * sa));
                 }
             }
-            // rms[k][tier]
+            // rms[k][tier code]
             let mut rms = Vec::with_capacity(ks.len());
             for &k in &ks {
-                let mut v = Vec::with_capacity(dirs.len());
+                let mut v: Vec<(f64, [f64; 4])> = Vec::with_capacity(dirs.len());
                 for d in &dirs {
                     let Some(q) = Query::new(lum, c + *d * (k * s), -*d) else { continue };
                     let t = super::sanitize(reference::eval_with(&q, 1e-3, 400).0);
-                    v.push((t, super::sanitize(point::eval(&q)), super::sanitize(gauss4(&q))));
+                    let e = [point::eval(&q), gauss4(&q), cubature_adaptive::eval(&q, NEAR_LEVELS), cubature_adaptive::eval(&q, NEAR2_LEVELS)];
+                    v.push((t, e.map(super::sanitize)));
                 }
                 let tmax = v.iter().map(|x| x.0).fold(0.0, f64::max);
                 let lit: Vec<_> = v.iter().filter(|x| x.0 > 0.01 * tmax).collect();
-                let r = |f: &dyn Fn(&(f64, f64, f64)) -> f64| {
+                let r = |t: usize| {
                     if lit.is_empty() {
                         0.0
                     } else {
-                        (lit.iter().map(|x| ((f(x) - x.0) / x.0).powi(2)).sum::<f64>() / lit.len() as f64).sqrt()
+                        (lit.iter().map(|x| ((x.1[t] - x.0) / x.0).powi(2)).sum::<f64>() / lit.len() as f64).sqrt()
                     }
                 };
-                rms.push([r(&|x| x.1), r(&|x| x.2)]);
+                rms.push([r(0), r(1), r(2), r(3)]);
             }
-            for tier in 0..2 {
-                for (ti, tau) in TAUS.iter().enumerate() {
-                    model.k[side][bi][tier][ti] = match rms.iter().rposition(|e| !(e[tier] <= *tau)) {
-                        None => ks[0],
-                        Some(i) if i + 1 < ks.len() => ks[i + 1],
-                        Some(_) => f64::INFINITY,
-                    };
+            for (ti, tau) in TAUS.iter().enumerate() {
+                let mut word = 0u64;
+                for j in 0..CELLS {
+                    let e: [f64; 4] = std::array::from_fn(|t| if j + 1 < CELLS { rms[j][t].max(rms[j + 1][t]) } else { rms[j][t] });
+                    let best = e.iter().copied().fold(f64::INFINITY, f64::min);
+                    let limit = tau.max(best);
+                    // (NaN never: the values are sanitized; an all-NaN row would pick the dearest)
+                    let code = e.iter().position(|x| *x <= limit).unwrap_or(3) as u64;
+                    word |= code << (2 * j);
                 }
+                model.tiers[side][bi][ti] = word;
             }
             lo = *hi;
         }
@@ -266,12 +318,9 @@ pub fn tier(lum: &Luminaire, p: DVec3, allowed: f64) -> Tier {
     let k = (p - lum.centroid()).length() / lum.diameter();
     let (side, b) = bin(lum, p);
     let ti = TAUS.iter().rposition(|t| *t <= allowed).unwrap_or(0);
-    if k >= m.k[side][b][0][ti] {
-        Tier::Point
-    } else if k >= m.k[side][b][1][ti] {
-        Tier::Gauss4
-    } else {
-        Tier::Near
+    match cell(k) {
+        Some(j) => m.get(side, b, ti, j),
+        None => Tier::Near2,
     }
 }
 
@@ -302,6 +351,7 @@ fn eval_tier(t: Tier, q: &Query) -> f64 {
         Tier::Gauss4 => gauss4(q),
         Tier::Clipped => clipped_point(q),
         Tier::Near => cubature_adaptive::eval(q, NEAR_LEVELS),
+        Tier::Near2 => cubature_adaptive::eval(q, NEAR2_LEVELS),
     }
 }
 
@@ -360,7 +410,9 @@ pub struct Stats {
     pub point: usize,
     pub gauss4: usize,
     pub clipped: usize,
+    /// Both near-field tiers; `near2` the two-level one alone.
     pub near: usize,
+    pub near2: usize,
 }
 
 /// `auto` over a whole scene at one point, at the default tolerance (module comment). Returns
@@ -409,6 +461,10 @@ pub fn illuminance_scene_tol(lums: &[(&Luminaire, f64)], point: DVec3, normal: D
                 match other {
                     Tier::Gauss4 => st.gauss4 += 1,
                     Tier::Clipped => st.clipped += 1,
+                    Tier::Near2 => {
+                        st.near += 1;
+                        st.near2 += 1;
+                    }
                     _ => st.near += 1,
                 }
                 if let Some(q) = Query::new(lum, point, normal) {
