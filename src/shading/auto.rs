@@ -29,14 +29,16 @@
 //! the point's model admits at the pose.
 //!
 //! # The error model (per luminaire, measured)
-//! [`measure_model`] evaluates every tier against `reference` (to 10⁻³) at the distances k = |p − c|/size
-//! of [`k_grid`] (0.25 to 64, steps of √2) and at 9 directions in each of three elevation bins (0–20°,
+//! [`measure_model`] evaluates every tier against `reference` (to 3·10⁻³: the model's levels are ≥ 1 %)
+//! at the distances k = |p − c|/size of [`k_grid`] (0.25 to 64, steps of √2) and at 9 directions in each of three elevation bins (0–20°,
 //! 20–50°, 50–90° from the light plane), on each side of the light plane that receives light, normal
 //! facing the centre: the RMS relative error e_M(k) of tier M over the bin's lit directions (E > 1 % of
 //! the largest). A cell of distances [k_j, k_j+1) takes e_M = max(e_M(k_j), e_M(k_j+1)) (the last, k ≥ 64,
 //! its own), and for τ ∈ [`TAUS`] the cheapest tier whose e_M ≤ max(τ, min_M e_M): the cheapest within
 //! τ, or where none is, the most accurate (a looser τ never picks a dearer tier). Closer than k = 0.25
-//! the two-level tier. The near-field tiers are no better everywhere: for a profile with a sharp
+//! the two-level tier. (Measuring costs 0.13 s a luminaire on this machine, 0.35 s the worst, once
+//! per photometry and shape; to 10⁻³ it was 0.18 / 0.62 s for the same model to four digits of the
+//! bench's errors.) The near-field tiers are no better everywhere: for a profile with a sharp
 //! cut-off (rtappl_LINETIK-S, tight_focused.ies) four Gauss nodes beat the cubature's vertex and foot
 //! nodes from k ≈ 1 on (e.g. 2.8 % against 19 % at k = 2, 20–50°), and one level misses 1 % where two
 //! meet it. It depends on the profile and the polygon's shape, not the pose, and is cached per
@@ -238,7 +240,7 @@ pub fn measure_model(lum: &Luminaire) -> Model {
                 let mut v: Vec<(f64, [f64; 4])> = Vec::with_capacity(dirs.len());
                 for d in &dirs {
                     let Some(q) = Query::new(lum, c + *d * (k * s), -*d) else { continue };
-                    let t = super::sanitize(reference::eval_with(&q, 1e-3, 400).0);
+                    let t = super::sanitize(reference::eval_with(&q, 3e-3, 400).0);
                     let e = [point::eval(&q), gauss4(&q), cubature_adaptive::eval(&q, NEAR_LEVELS), cubature_adaptive::eval(&q, NEAR2_LEVELS)];
                     v.push((t, e.map(super::sanitize)));
                 }
