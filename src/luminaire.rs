@@ -73,16 +73,6 @@ fn check_point(name: &str, v: DVec3) -> Result<(), String> {
     Ok(())
 }
 
-/// A direction scaled so that its largest component is ±1 (its length then neither under- nor
-/// overflows); `None` for the zero vector.
-pub fn unit_direction(v: DVec3) -> Option<DVec3> {
-    let m = v.abs().max_element();
-    if !(m > 0.0) || !m.is_finite() {
-        return None;
-    }
-    Some((v / m).normalize())
-}
-
 impl Luminaire {
     /// Builds a luminaire.
     ///
@@ -111,10 +101,10 @@ impl Luminaire {
         check_point("luminaire.position", position)?;
         check_vec("luminaire.nadir", nadir)?;
         check_vec("luminaire.c0", c0)?;
-        let Some(nadir_u) = unit_direction(nadir) else {
+        let Some(nadir_u) = crate::shading::geometry::unit_direction(nadir) else {
             return Err(format!("luminaire.nadir is {} (zero vector)", fmt_v(nadir)));
         };
-        let Some(c0u) = unit_direction(c0) else {
+        let Some(c0u) = crate::shading::geometry::unit_direction(c0) else {
             return Err(format!("luminaire.c0 is {} (zero vector)", fmt_v(c0)));
         };
         let nadir = nadir_u;

@@ -112,7 +112,7 @@ pub fn answer(line: &str, cache: &mut Cache) -> Result<String, String> {
     };
     let point = vec3(o.get("point").ok_or("point: missing")?, "point")?;
     let normal = vec3(o.get("normal").ok_or("normal: missing")?, "normal")?;
-    if crate::luminaire::unit_direction(normal).is_none() {
+    if crate::shading::geometry::unit_direction(normal).is_none() {
         return Err("normal is [0,0,0] (zero vector)".into());
     }
     let mut methods: Vec<(String, Method)> = Vec::new();

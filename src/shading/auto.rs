@@ -430,7 +430,7 @@ pub fn illuminance_scene_tol(lums: &[(&Luminaire, f64)], point: DVec3, normal: D
     if !point.is_finite() {
         return (0.0, st);
     }
-    let Some(n) = crate::luminaire::unit_direction(normal) else {
+    let Some(n) = super::geometry::unit_direction(normal) else {
         return (0.0, st);
     };
     // pass 1: point estimates, culling by the bound against the running sum

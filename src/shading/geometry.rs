@@ -210,6 +210,17 @@ pub fn angle_between(a: DVec3, b: DVec3) -> f64 {
     }
 }
 
+/// A direction scaled so that its largest component is ±1 (its length then neither under- nor
+/// overflows); `None` for the zero (or a non-finite) vector. Nadirs, C0 directions and normals of any
+/// length are read through it.
+pub fn unit_direction(v: DVec3) -> Option<DVec3> {
+    let m = v.abs().max_element();
+    if !(m > 0.0) || !m.is_finite() {
+        return None;
+    }
+    Some((v / m).normalize())
+}
+
 fn normalize_or(v: DVec3, fallback: DVec3) -> DVec3 {
     let l = v.length();
     if l > 0.0 && l.is_finite() { v / l } else { fallback }

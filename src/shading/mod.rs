@@ -252,7 +252,7 @@ impl<'a> Query<'a> {
         if !point.is_finite() || !normal.is_finite() {
             return None;
         }
-        let n = crate::luminaire::unit_direction(normal)?;
+        let n = geometry::unit_direction(normal)?;
         let (p, h) = guard_point(lum, point, n);
         let clipped = geometry::clip_halfspace(&lum.polygon, p, n);
         let foot = p - lum.nadir * h;
