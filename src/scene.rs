@@ -493,15 +493,17 @@ fn parse_luminaire(v: &Value, f: &str, photometry: &mut dyn FnMut(&str) -> Resul
         None => DVec3::new(0.0, 0.0, -1.0),
         Some(n) => get_vec3(n, &join(f, "nadir"))?,
     };
-    if !(nadir.length() > 1e-9) {
+    // (the checks of Luminaire::new, named by the scene's fields: any nonzero length is a direction)
+    let Some(nadir_u) = crate::shading::geometry::unit_direction(nadir) else {
         return Err(err(&join(f, "nadir"), "must be a nonzero vector"));
-    }
+    };
     let c0 = match o.get("c0") {
         None => DVec3::X,
         Some(c) => get_vec3(c, &join(f, "c0"))?,
     };
-    if !(c0.length() > 1e-9) || nadir.normalize().cross(c0.normalize()).length() < 1e-6 {
-        return Err(err(&join(f, "c0"), "must be nonzero and not parallel to the nadir"));
+    match crate::shading::geometry::unit_direction(c0) {
+        Some(c0u) if (c0u - nadir_u * c0u.dot(nadir_u)).length() >= 1e-6 => {}
+        _ => return Err(err(&join(f, "c0"), "must be nonzero and not parallel to the nadir")),
     }
     let polygon = match o.get("polygon") {
         None | Some(Value::Null) => None,

@@ -121,3 +121,25 @@ fn load_resolves_photometry_relative_to_the_scene_file() {
     let err = Scene::load(Path::new("/nonexistent/scene.json")).unwrap_err();
     assert!(err.contains("/nonexistent/scene.json"), "{err}");
 }
+
+/// A scene accepts the directions `Luminaire::new` (and `polylight shade`) accepts: any nonzero
+/// length, however short, is a direction; zero and a c0 along the nadir are errors naming the field.
+#[test]
+fn nadir_and_c0_of_any_nonzero_length_are_directions() {
+    let mut v = base();
+    *v.pointer_mut("/luminaires/1/nadir").unwrap() = serde_json::json!([0, 0, -1e-10]);
+    *v.pointer_mut("/luminaires/1/c0").unwrap() = serde_json::json!([0, 3e-12, 0]);
+    let s = load(&v).unwrap();
+    assert!((s.luminaires[1].luminaire.nadir - DVec3::NEG_Z).length() < 1e-12);
+    assert!((s.luminaires[1].luminaire.c0 - DVec3::Y).length() < 1e-12);
+    for (ptr, val, want) in [
+        ("/luminaires/1/nadir", serde_json::json!([0, 0, 0]), "luminaires[1].nadir: must be a nonzero vector"),
+        ("/luminaires/1/c0", serde_json::json!([0, 0, 0]), "luminaires[1].c0: must be nonzero"),
+        ("/luminaires/1/c0", serde_json::json!([0, 1e-9, -1]), "luminaires[1].c0: must be nonzero and not parallel"),
+    ] {
+        let mut v = base();
+        *v.pointer_mut(ptr).unwrap() = val;
+        let e = load(&v).err().unwrap_or_else(|| panic!("{ptr}: accepted"));
+        assert!(e.contains(want), "{ptr}: got '{e}', want '{want}'");
+    }
+}
