@@ -212,13 +212,8 @@ fn lines(text: &str) -> Vec<(usize, usize)> {
 
 /// Parses an IES LM-63 file (1986, 1991, 1995, 2002, 2019).
 pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
-    // Text: UTF-8 when it is valid, else ISO-8859-1 (every byte one character), as many European
-    // manufacturers write it. A BOM is dropped.
-    let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
-    let text: String = match std::str::from_utf8(bytes) {
-        Ok(s) => s.to_string(),
-        Err(_) => bytes.iter().map(|&b| b as char).collect(),
-    };
+    // Text: UTF-16, UTF-8 or Windows-1252 (photometry::text, which both readers share).
+    let text = super::text::decode(bytes);
     let text = text.as_str();
     let mut warnings = Vec::new();
     let line_spans = lines(text);

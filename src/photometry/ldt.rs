@@ -46,8 +46,8 @@
 //! - 4: Mc/4 + 1 planes, indices 0 … Mc/4 (C0 … C90).
 //!
 //! Numbers: decimal commas are read as decimal points; integers may be written as floats
-//! ("24.0"). Text: UTF-8 when the whole file is valid UTF-8 (a BOM is stripped), otherwise
-//! ISO-8859-1. Line ends CRLF, LF or CR. The header (lines 1 … 26 + 6n + 10) is read line by line;
+//! ("24.0"). Text: UTF-16 (with or without a BOM), UTF-8 or Windows-1252, whole-file
+//! ([`super::text::decode`]). Line ends CRLF, LF or CR. The header (lines 1 … 26 + 6n + 10) is read line by line;
 //! the angles and intensities are read as a whitespace-separated stream that keeps each value's
 //! line number, so blank or trailing lines do not matter.
 //!
@@ -96,7 +96,7 @@ const MAX_DIM_MM: f64 = 1e6;
 
 /// Parses an EULUMDAT file.
 pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
-    let text = decode(bytes);
+    let text = super::text::decode(bytes);
     let lines = split_lines(&text);
     let mut r = Reader {
         lines: &lines,
@@ -585,15 +585,6 @@ pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
         }
     }
     Ok(p)
-}
-
-/// UTF-8 when the whole file is valid UTF-8 (BOM stripped), otherwise ISO-8859-1 (each byte is the
-/// code point of the same value).
-fn decode(bytes: &[u8]) -> String {
-    match std::str::from_utf8(bytes) {
-        Ok(s) => s.strip_prefix('\u{feff}').unwrap_or(s).to_string(),
-        Err(_) => bytes.iter().map(|&b| b as char).collect(),
-    }
 }
 
 /// Splits on CRLF, LF or CR. A final line end does not start another (empty) line.

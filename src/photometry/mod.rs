@@ -9,6 +9,7 @@
 
 pub mod ies;
 pub mod ldt;
+pub mod text;
 
 use glam::DVec3;
 use std::fmt;
@@ -544,7 +545,7 @@ pub fn cgamma_to_direction(c_deg: f64, gamma_deg: f64) -> DVec3 {
 /// Guesses the format: IES files carry a `TILT=` line (and usually start with `IESNA`).
 pub fn detect_format(bytes: &[u8]) -> Format {
     let head = &bytes[..bytes.len().min(64 * 1024)];
-    let text = String::from_utf8_lossy(head);
+    let text = text::decode(head);
     let first = text.trim_start_matches('\u{feff}').trim_start();
     // `TILT` must be followed by `=` (after optional blanks): an LDT whose company or luminaire
     // name starts with "Tilt" stays an LDT.
