@@ -33,13 +33,14 @@ fn main() {
                     st.used += s.used;
                     st.point += s.point;
                     st.gauss4 += s.gauss4;
+                    st.gauss5 += s.gauss5;
                     st.near += s.near;
                     st.near2 += s.near2;
                     st.clipped += s.clipped;
                 }
             }
             let px = (n * n) as f64;
-            println!("tol {tol} {name:8}: per pixel used {:.1} point {:.1} gauss4 {:.2} near {:.2} (two levels {:.2}) clipped {:.2}", st.used as f64 / px, st.point as f64 / px, st.gauss4 as f64 / px, st.near as f64 / px, st.near2 as f64 / px, st.clipped as f64 / px);
+            println!("tol {tol} {name:8}: per pixel used {:.1} point {:.1} gauss4 {:.2} gauss5 {:.2} near {:.2} (two levels {:.2}) clipped {:.2}", st.used as f64 / px, st.point as f64 / px, st.gauss4 as f64 / px, st.gauss5 as f64 / px, st.near as f64 / px, st.near2 as f64 / px, st.clipped as f64 / px);
         }
     }
     let (device, queue, _) = polylight::gpu::native::headless_device().unwrap();
@@ -60,11 +61,12 @@ fn main() {
             st.used += s.used;
             st.point += s.point;
             st.gauss4 += s.gauss4;
+            st.gauss5 += s.gauss5;
             st.near += s.near;
             st.near2 += s.near2;
             st.clipped += s.clipped;
         }
         let f = px as f64;
-        println!("tol {tol} view ({px} px): per pixel used {:.2} point {:.2} gauss4 {:.2} near {:.3} (two levels {:.3}) clipped {:.3}", st.used as f64 / f, st.point as f64 / f, st.gauss4 as f64 / f, st.near as f64 / f, st.near2 as f64 / f, st.clipped as f64 / f);
+        println!("tol {tol} view ({px} px): per pixel used {:.2} point {:.2} gauss4 {:.2} gauss5 {:.2} near {:.3} (two levels {:.3}) clipped {:.3}", st.used as f64 / f, st.point as f64 / f, st.gauss4 as f64 / f, st.gauss5 as f64 / f, st.near as f64 / f, st.near2 as f64 / f, st.clipped as f64 / f);
     }
 }

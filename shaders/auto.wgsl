@@ -3,8 +3,9 @@
 // a_i = tol·E/(e_i·√n) of its own value (n luminaires with e_i > 0: independent errors of tol·E/√n
 // add up to an RMS of tol·E), and gets the tier its measured model gives for the cell of
 // k = |p − c|/s, its elevation bin and the largest τ ≤ a_i: the cheapest within τ, else the most
-// accurate, of point (its pre-pass value), gauss4 (four nodes c ± αe₁ ± βe₂, weights ¼) and
-// cubature-adaptive with one level or with two (two closer than the model's grid).
+// accurate, of point (its pre-pass value), gauss4 (four nodes c ± αe₁ ± βe₂, weights ¼), gauss5
+// (a degree-5 rule of 3 to 9 nodes) and cubature-adaptive with one level or with two (two closer than
+// the model's grid).
 // e_i = 0 (centre below the horizon or no light towards p): skipped when the bound B (auto_bound
 // below) is within the allowance tol·E/√n; the clipped point (the polygon clipped by p's tangent
 // plane as a point light at its centroid with the share A_c/A) when the centre is behind p's horizon
@@ -18,7 +19,8 @@
 // Execution: three passes per band of rows and group of ≤ 32 luminaires (src/gpu/mod.rs,
 // `Renderer::dispatch_auto`), not one kernel with a branch per tier. `auto_classify` (per pixel)
 // runs the pre-pass, adds the point-tier luminaires' e_i to the accumulator and appends the pixel,
-// with a bit mask of its luminaires per tier, to the gauss4, clipped-point and near-field lists;
+// with bit masks of its luminaires per tier, to the Gauss-rule (gauss4 and gauss5), clipped-point and
+// near-field lists;
 // `auto_args` turns the lists' lengths into indirect dispatch sizes; `auto_gauss`, `auto_clipped` and
 // `auto_near` (one invocation per listed pixel, so one writer per pixel per pass) evaluate only the
 // listed luminaires. Why: a SIMD software rasteriser (lavapipe's gallivm; SwiftShader is built alike, not measured) executes both sides
@@ -77,8 +79,53 @@ fn auto_point(li: u32, p: vec3f, n: vec3f, sum: f32) -> f32 {
     return 0.0;
 }
 
-// gauss4 (shading::auto::gauss4).
-fn auto_gauss4(li: u32, p: vec3f, n: vec3f) -> f32 {
+// Node k of gauss4 (offset from the centroid, weight): c ± α e₁ ± β e₂, ¼ each (shading::auto::gauss4).
+fn auto_gauss4_node(li: u32, k: u32) -> vec4f {
+    let u = select(-1.0, 1.0, (k & 1u) != 0u) * lums[li].gauss_u.xyz;
+    let v = select(-1.0, 1.0, (k & 2u) != 0u) * lums[li].gauss_v.xyz;
+    return vec4f(u + v, 0.25);
+}
+
+// Node k of gauss5 (shading::auto::gauss5_node): code 0 Stroud's seven-node disc rule on the axes
+// g5_u, g5_v; code n = 1, 2, 3 the product of 3-node Gauss–Legendre along g5_u and n nodes across.
+// w = 0 past the last node.
+fn auto_gauss5_node(li: u32, k: u32) -> vec4f {
+    let u = lums[li].g5_u.xyz;
+    let v = lums[li].g5_v.xyz;
+    let code = u32(lums[li].g5_u.w);
+    if (code == 0u) {
+        if (k == 0u) {
+            return vec4f(0.0, 0.0, 0.0, 0.25);
+        }
+        if (k > 6u) {
+            return vec4f(0.0);
+        }
+        let a = f32(k - 1u) * (PI / 3.0);
+        return vec4f((u * cos(a) + v * sin(a)) * 0.81649658, 0.125);
+    }
+    let nn = min(code, 3u);
+    if (k >= 3u * nn) {
+        return vec4f(0.0);
+    }
+    let i = k / nn;
+    let j = k % nn;
+    let x = (f32(i) - 1.0) * 0.77459667;
+    let wx = select(5.0 / 18.0, 8.0 / 18.0, i == 1u);
+    var y = 0.0;
+    var wy = 1.0;
+    if (nn == 2u) {
+        y = (f32(j) * 2.0 - 1.0) * 0.57735027;
+        wy = 0.5;
+    } else if (nn == 3u) {
+        y = (f32(j) - 1.0) * 0.77459667;
+        wy = select(5.0 / 18.0, 8.0 / 18.0, j == 1u);
+    }
+    return vec4f(u * x + v * y, wx * wy);
+}
+
+// gauss4 (five = false) or gauss5 (shading::auto::gauss4, gauss5): Σ w_k · the point light at c + o_k.
+// One loop for both, so that the lanes of a SIMD rasteriser that hold either run the same code.
+fn auto_gauss_rule(li: u32, p: vec3f, n: vec3f, five: bool) -> f32 {
     let nl = length(n);
     if (!(nl > 0.0)) {
         return 0.0;
@@ -86,10 +133,20 @@ fn auto_gauss4(li: u32, p: vec3f, n: vec3f) -> f32 {
     let nu = n / nl;
     let g = guard_point(li, p, nu);
     let c = lums[li].centroid.xyz;
-    let u = lums[li].gauss_u.xyz;
-    let v = lums[li].gauss_v.xyz;
-    return point_light_at(li, g.xyz, nu, c + u + v, 0.25) + point_light_at(li, g.xyz, nu, c + u - v, 0.25)
-        + point_light_at(li, g.xyz, nu, c - u + v, 0.25) + point_light_at(li, g.xyz, nu, c - u - v, 0.25);
+    var e = 0.0;
+    for (var k = 0u; k < 9u; k = k + 1u) {
+        var o = vec4f(0.0);
+        if (five) {
+            o = auto_gauss5_node(li, k);
+        } else if (k < 4u) {
+            o = auto_gauss4_node(li, k);
+        }
+        if (!(o.w > 0.0)) {
+            break;
+        }
+        e = e + point_light_at(li, g.xyz, nu, c + o.xyz, o.w);
+    }
+    return e;
 }
 
 // The clipped point (shading::auto::clipped_point): the polygon clipped by p's tangent plane, of area
@@ -120,8 +177,9 @@ var<private> auto_levels: u32 = 1u;
 const AUTO_K0: f32 = 0.25;  // shading::auto::K0
 const AUTO_CELLS: u32 = 17u; // shading::auto::CELLS
 
-// The tier (0 point, 1 gauss4, 2 near field with one level, 4 with two; 3 is the clipped point's,
-// chosen by the caller) for an allowed relative error a (shading::auto::tier).
+// The tier (the model's codes, shading::auto::Tier::code: 0 point, 1 gauss4, 2 gauss5, 3 near field
+// with one level, 4 with two; 5 is the clipped point's, chosen by the caller) for an allowed relative
+// error a (shading::auto::tier).
 fn auto_tier(li: u32, p: vec3f, a: f32) -> u32 {
     let d = p - lums[li].centroid.xyz;
     let dl = length(d);
@@ -155,16 +213,16 @@ fn auto_tier(li: u32, p: vec3f, a: f32) -> u32 {
         return 4u;
     }
     let cell = min(u32(floor(2.0 * log2(k / AUTO_K0))), AUTO_CELLS - 1u);
-    let w = (b * 4u + t) * 2u + cell / 16u;
-    let code = (lums[li].auto_t[w / 4u][w % 4u] >> (2u * (cell % 16u))) & 3u;
-    return select(code, 4u, code == 3u);
+    let w = (b * 4u + t) * 2u + cell / 10u;
+    return min((lums[li].auto_t[w / 4u][w % 4u] >> (3u * (cell % 10u))) & 7u, 4u);
 }
 
-// The work lists of one band and luminaire group: n1, n2, n3 the lengths of the gauss4, near-field
-// and clipped-point lists; items[0, cap) the gauss4 list, items[cap, 2·cap) the near-field list,
-// items[2·cap, 3·cap) the clipped-point list (cap = a third of the array), each item (pixel index,
-// bit mask of the group's luminaires in that tier, in the near-field list the mask of those of them
-// with two levels, 0).
+// The work lists of one band and luminaire group: n1, n2, n3 the lengths of the Gauss-rule,
+// near-field and clipped-point lists; items[0, cap) the Gauss-rule list, items[cap, 2·cap) the
+// near-field list, items[2·cap, 3·cap) the clipped-point list (cap = a third of the array), each item
+// (pixel index, bit mask of the group's luminaires in that tier, a second mask, 0): in the
+// Gauss-rule list the masks of gauss4's and of gauss5's luminaires, in the near-field list the mask
+// of those of them with two levels.
 struct AutoWork {
     n1: atomic<u32>,
     n2: atomic<u32>,
@@ -173,7 +231,7 @@ struct AutoWork {
     items: array<vec4u>,
 };
 @group(0) @binding(7) var<storage, read_write> auto_work: AutoWork;
-// Indirect dispatch sizes: [0..3) the gauss4 pass, [4..7) the near-field pass, [8..11) the
+// Indirect dispatch sizes: [0..3) the Gauss-rule pass, [4..7) the near-field pass, [8..11) the
 // clipped-point pass.
 @group(0) @binding(8) var<storage, read_write> auto_args: array<u32, 12>;
 
@@ -213,6 +271,7 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
     var m2 = 0u;
     var m3 = 0u;
     var m4 = 0u;
+    var m5 = 0u;
     for (var i = l0; i < l1; i = i + 1u) {
         let ei = auto_e[lix * AUTO_GROUP + (i - l0)];
         let dim = lums[i].pos.w;
@@ -234,9 +293,9 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
             if (b <= allow) {
                 tier = 0u;
             } else if (allow > 0.0 && tier == 0u && b < 3.0e38 && dot(n, lums[i].pos.xyz - p) <= 0.0) {
-                tier = 3u;
+                tier = 5u;
             } else {
-                tier = 2u;
+                tier = 3u;
             }
         }
         let bit = 1u << (i - l0);
@@ -247,7 +306,9 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
             }
         } else if (tier == 1u) {
             m1 = m1 | bit;
-        } else if (tier == 3u) {
+        } else if (tier == 2u) {
+            m5 = m5 | bit;
+        } else if (tier == 5u) {
             m3 = m3 | bit;
         } else {
             m2 = m2 | bit;
@@ -258,10 +319,10 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
     }
     accum[idx] = accum[idx] + acc;
     let cap = arrayLength(&auto_work.items) / 3u;
-    if (m1 != 0u) {
+    if ((m1 | m5) != 0u) {
         let k = atomicAdd(&auto_work.n1, 1u);
         if (k < cap) {
-            auto_work.items[k] = vec4u(idx, m1, 0u, 0u);
+            auto_work.items[k] = vec4u(idx, m1, m5, 0u);
         }
     }
     if (m2 != 0u) {
@@ -293,8 +354,8 @@ fn auto_dispatch_args() {
     auto_args[10] = 1u;
 }
 
-// Item k of a list (tier 1 gauss4, 2 near field, 3 clipped point): (pixel index, luminaire mask,
-// two-level mask, 0); masks 0 past its end.
+// Item k of a list (tier 1 the Gauss rules, 2 near field, 3 clipped point): (pixel index, luminaire
+// mask, second mask, 0); masks 0 past its end.
 fn auto_item(k: u32, tier: u32) -> vec4u {
     let cap = arrayLength(&auto_work.items) / 3u;
     if (tier == 1u) {
@@ -311,16 +372,21 @@ fn auto_item(k: u32, tier: u32) -> vec4u {
     return vec4u(0u);
 }
 
-// The listed pixel k of tier `tier`'s list (1 gauss4, 2 near field — cubature-adaptive, one level or,
-// for the luminaires of the item's second mask, two —, 3 clipped point): its luminaires of that tier, dimmed and sanitised, added to its accumulator. Each
-// entry point below passes its tier as a constant, so once the call is inlined it holds only its own
-// tier's code (see the execution note above).
+// The listed pixel k of tier `tier`'s list (1 the Gauss rules — gauss4, or gauss5 for the
+// luminaires of the item's second mask —, 2 near field — cubature-adaptive, one level or, for the
+// luminaires of the item's second mask, two —, 3 clipped point): its luminaires of that tier, dimmed
+// and sanitised, added to its accumulator. Each entry point below passes its tier as a constant, so
+// once the call is inlined it holds only its own tier's code (see the execution note above).
 fn auto_list_pass(k: u32, tier: u32) {
     let it = auto_item(k, tier);
     let p = gbuf_pos[it.x].xyz;
     let n = gbuf_nrm[it.x].xyz;
     var rng = pcg(it.x ^ pcg(frame.size.w * 9781u + frame.params.z));
     var m = it.y;
+    if (tier == 1u) {
+        m = it.y | it.z;
+    }
+    let m0 = m;
     var acc = 0.0;
     while (m != 0u) {
         let bi = firstTrailingBit(m);
@@ -328,7 +394,7 @@ fn auto_list_pass(k: u32, tier: u32) {
         m = m & (m - 1u);
         var v = 0.0;
         if (tier == 1u) {
-            v = auto_gauss4(li, p, n);
+            v = auto_gauss_rule(li, p, n, ((it.z >> bi) & 1u) != 0u);
         } else if (tier == 3u) {
             v = auto_clipped_point(li, p, n);
         } else {
@@ -339,7 +405,7 @@ fn auto_list_pass(k: u32, tier: u32) {
             acc = acc + v * lums[li].pos.w;
         }
     }
-    if (it.y != 0u) {
+    if (m0 != 0u) {
         accum[it.x] = accum[it.x] + acc;
     }
 }

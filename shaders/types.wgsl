@@ -26,7 +26,9 @@ struct Lum {
     centroid: vec4f, // area centroid of the polygon; w = light-plane guard ε (shading::plane_eps)
     gauss_u: vec4f,  // auto's gauss4 node offsets α e₁, β e₂ (shading::auto::gauss_axes); gauss_u.w = circumradius (auto_bound)
     gauss_v: vec4f,
-    auto_t: array<vec4u, 12>, // auto's model (shading::auto::Model): word ((side·3 + bin)·4 + τ)·2 + h, τ = 1, 3, 10, 30 %, holds 2-bit tier codes of distance cells 16h … 16h + 15
+    g5_u: vec4f,     // auto's gauss5 axes (shading::auto::gauss5_rule); g5_u.w = its code
+    g5_v: vec4f,
+    auto_t: array<vec4u, 12>, // auto's model (shading::auto::Model): word ((side·3 + bin)·4 + τ)·2 + h, τ = 1, 3, 10, 30 %, holds 3-bit tier codes of distance cells 10h … 10h + 9
     verts: array<vec4f, 32>, // world polygon, convex, planar
 };
 

@@ -287,3 +287,57 @@ fn office24_gpu_matches_cpu() {
     let (worst, n, flips, _) = check_in(&s, None, Method::parse("auto").unwrap(), &cpu);
     assert!(n > 5000 && flips * 200 <= n && worst <= 0.03, "auto: {flips} of {n} pixels over {TOL}, worst {worst}");
 }
+
+/// gauss5 (shading::auto::gauss5_rule) has four rules: the 3 × 3, 3 × 2 and 3 × 1 Gauss–Legendre
+/// products for rectangles of aspect ≥ 0.4, ≥ 0.125 and below, and Stroud's seven-node disc rule
+/// for any other polygon. One luminaire of each, 1.4 m above the floor (k ≈ 1, where the model
+/// takes gauss5 over the near field): the GPU's rule matches the CPU's at the pixels where the CPU's
+/// budget uses it, in each luminaire's part of the floor.
+#[test]
+fn auto_gauss5_rules_match_cpu() {
+    let sq = Arc::new(asymmetric(900.0, 1.0, 1.0));
+    let mid = Arc::new(asymmetric(900.0, 1.0, 0.3));
+    let lin = Arc::new(asymmetric(900.0, 1.2, 0.1));
+    let hex: Vec<String> = (0..6)
+        .map(|i| {
+            let a = i as f64 * std::f64::consts::FRAC_PI_3;
+            format!("[{:.6},{:.6},1.4]", 10.5 + 0.5 * a.cos(), 1.5 - 0.5 * a.sin())
+        })
+        .collect();
+    let s = scene(
+        &format!(
+            r#"{{"room":{{"size":[12,3,2.8]}},
+            "luminaires":[
+              {{"photometry":"sq","position":[1.5,1.5,1.4]}},
+              {{"photometry":"mid","position":[4.5,1.5,1.4]}},
+              {{"photometry":"lin","position":[7.5,1.5,1.4]}},
+              {{"photometry":"sq","position":[10.5,1.5,1.4],"polygon":[{}]}}],
+            "camera":{{"position":[6,1.5,2.7],"target":[6,1.5,0],"up":[0,1,0],"fov_y_deg":110}},
+            "method":"auto"}}"#,
+            hex.join(",")
+        ),
+        &[("sq", sq), ("mid", mid), ("lin", lin)],
+    );
+    let codes: Vec<u32> = s.luminaires.iter().map(|l| auto::gauss5_rule(&l.luminaire).2).collect();
+    assert_eq!(codes, [3, 2, 1, 0]);
+    let lums: Vec<_> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+    let (e, gp, gn) = gpu_frame(&s, None, Method::parse("auto").unwrap());
+    let (mut used, mut worst) = ([0usize; 4], 0.0f64);
+    for i in 0..e.len() {
+        assert!(e[i].is_finite() && e[i] >= 0.0, "pixel {i} is {}", e[i]);
+        if gp[i][3] < 0.0 {
+            continue;
+        }
+        let p = d3(gp[i]);
+        let (cpu, st) = auto::illuminance_scene_tol(&lums, p, d3(gn[i]), auto::TOLERANCE);
+        if st.gauss5 == 0 || !(cpu > 0.0) {
+            continue;
+        }
+        used[((p.x / 3.0).floor() as usize).min(3)] += 1;
+        worst = worst.max((e[i] as f64 - cpu).abs() / cpu);
+    }
+    eprintln!("gauss5 at {used:?} pixels under the four luminaires; GPU against CPU worst {worst:.2e}");
+    assert!(used.iter().all(|&n| n > 20), "gauss5 used at only {used:?} pixels");
+    // (a smooth rule: f32 against f64 only — 2e-5 here; a node 2 % off the disc rule's circle gave 1.9e-3)
+    assert!(worst <= 1e-3, "GPU against CPU where gauss5 is used: worst {worst}");
+}

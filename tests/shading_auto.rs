@@ -1,4 +1,4 @@
-//! `auto` (issue 6, item 3; src/shading/auto.rs): its gauss4 tier against Lambert's closed form, the
+//! `auto` (issue 6, item 3; src/shading/auto.rs): its gauss4 and gauss5 tiers against Lambert's closed form, the
 //! whole per-pixel budget against `reference` in the standard room, and the budget's monotonicity.
 mod gpu_common;
 use glam::DVec3;
@@ -34,6 +34,73 @@ fn gauss4_converges_like_a_fourth_order_rule() {
                 last = (g, pt);
             }
         }
+    }
+}
+
+/// gauss5's rules integrate what they claim exactly: on a rectangle x^a·y^b for a ≤ 5 and b up to
+/// 2n − 1 (n nodes across), on an ellipse every monomial of degree ≤ 5 (Stroud's disc rule mapped).
+#[test]
+fn gauss5_rules_are_exact_for_their_polynomials() {
+    let (u, v) = (DVec3::new(0.6, 0.0, 0.0), DVec3::new(0.0, 0.2, 0.0));
+    // the mean of x^a over [-1, 1]: 1/(a+1) for even a, 0 for odd
+    let m1 = |a: u32| if a % 2 == 1 { 0.0 } else { 1.0 / (a as f64 + 1.0) };
+    // the mean of x^a y^b over the unit disc: for even a, b, (a−1)!!(b−1)!! / ((a+b+2)/2)! / 2^((a+b)/2)
+    let df = |n: i64| (1..=n).rev().step_by(2).map(|x| x as f64).product::<f64>();
+    let fact = |n: u32| (1..=n).map(|x| x as f64).product::<f64>();
+    let md = |a: u32, b: u32| if a % 2 == 1 || b % 2 == 1 { 0.0 } else { df(a as i64 - 1) * df(b as i64 - 1) / fact((a + b) / 2 + 1) / 2f64.powi(((a + b) / 2) as i32) };
+    assert!((md(2, 0) - 0.25).abs() < 1e-15 && (md(4, 0) - 0.125).abs() < 1e-15 && (md(2, 2) - 1.0 / 24.0).abs() < 1e-15);
+    for code in 0..=3u32 {
+        let nodes: Vec<(DVec3, f64)> = (0..9).map_while(|k| auto::gauss5_node(u, v, code, k)).collect();
+        assert_eq!(nodes.len(), [7, 3, 6, 9][code as usize], "code {code}");
+        assert!((nodes.iter().map(|n| n.1).sum::<f64>() - 1.0).abs() < 1e-14, "code {code}: weights");
+        for a in 0..=5u32 {
+            for b in 0..=5u32 {
+                let (exact, claimed) = if code == 0 { (md(a, b), a + b <= 5) } else { (m1(a) * m1(b), b < 2 * code) };
+                let rule: f64 = nodes.iter().map(|(o, w)| w * (o.x / 0.6).powi(a as i32) * (o.y / 0.2).powi(b as i32)).sum();
+                if claimed {
+                    assert!((rule - exact).abs() < 1e-14, "code {code}: x^{a} y^{b}: {rule} vs {exact}");
+                } else if a % 2 == 0 && b % 2 == 0 && exact > 0.0 {
+                    // beyond its degree the rule does err (so the check above is not empty)
+                    assert!((rule - exact).abs() > 1e-6, "code {code}: x^{a} y^{b} exact by chance");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn gauss5_converges_like_a_sixth_order_rule_and_beats_gauss4() {
+    // Lambertian panels (E in closed form, `lambert`): a square (3 × 3 nodes), a 0.6 × 0.15 m strip
+    // (3 × 2), a 1.2 × 0.1 m line (3 × 1) and a 16-gon disc (Stroud's rule): from k = 0.5 on, gauss5
+    // is several times closer than gauss4, and doubling the distance from k = 0.35 gains > 25×
+    // (measured 39–1700×; a sixth-order rule 64×, gauss4, a fourth-order one, 11× there). Beyond
+    // k ≈ 0.7 gauss5 meets the table's own interpolation floor (~1e-5).
+    let mut disc = polylight::photometry::Photometry::lambertian(500.0, 0.6, 0.6);
+    disc.opening.shape = polylight::photometry::OpeningShape::Circle;
+    let round = Luminaire::new(Arc::new(disc), DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, DVec3::X, None, 16).unwrap();
+    assert_eq!(round.polygon.len(), 16);
+    for (l, code) in [
+        (Luminaire::new(Arc::new(polylight::photometry::Photometry::lambertian(500.0, 0.6, 0.6)), DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, DVec3::X, None, 16).unwrap(), 3),
+        (Luminaire::new(Arc::new(polylight::photometry::Photometry::lambertian(500.0, 0.6, 0.15)), DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, DVec3::X, None, 16).unwrap(), 2),
+        (Luminaire::new(Arc::new(polylight::photometry::Photometry::lambertian(500.0, 1.2, 0.1)), DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, DVec3::X, None, 16).unwrap(), 1),
+        (round, 0),
+    ] {
+        assert_eq!(auto::gauss5_rule(&l).2, code);
+        let s = l.diameter();
+        let dir = DVec3::new(0.3, 0.2, -0.9).normalize();
+        let err = |k: f64| {
+            let q = Query::new(&l, l.centroid() + dir * (k * s), -dir).unwrap();
+            let exact = shading::lambert::eval(&q);
+            ((auto::gauss5(&q) - exact).abs() / exact, (auto::gauss4(&q) - exact).abs() / exact)
+        };
+        for k in [0.25, 0.35, 0.5, 0.7, 1.0] {
+            let (g5, g4) = err(k);
+            eprintln!("code {code} k {k}: gauss5 {g5:.2e} gauss4 {g4:.2e}");
+            if k >= 0.5 { assert!(g5 < 0.35 * g4, "code {code} k {k}: gauss5 {g5:.2e} against gauss4 {g4:.2e}"); }
+        }
+        let (a, b) = (err(0.35).0, err(0.7).0);
+        eprintln!("code {code}: gain {:.1}", a / b);
+        assert!(a / b > 25.0, "code {code}: doubling the distance gains only {:.1}×", a / b);
     }
 }
 

@@ -1088,7 +1088,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
         let f = |k: &f64| if k.is_finite() { format!("{k:.2}") } else { "∞".into() };
         s += &format!("| `{m}` | {} | {} |\n", f(k1), f(k10));
     }
-    s += "\nThe thresholds differ by luminaire far more than by method (a spot's beam edge needs ≥ 30 × its size for 1 %), so `auto` measures its own per luminaire (src/shading/auto.rs: the distance from which `point` and the four-node `gauss4` rule stay within 1, 3, 10 and 30 % RMS of `reference`, per side of the light plane and elevation bin) rather than using one global k, and spends that error per pixel by each luminaire's share of the point-light pre-pass (a per-pixel RMS budget of 1 %).\n\n";
+    s += "\nThe thresholds differ by luminaire far more than by method (a spot's beam edge needs ≥ 30 × its size for 1 %), so `auto` measures its own per luminaire (src/shading/auto.rs: the error against `reference` of `point`, the four-node `gauss4` rule, the degree-5 `gauss5` rule and `cubature-adaptive` with one and two levels at 17 distances, per side of the light plane and elevation bin; per distance cell and level of 1, 3, 10 and 30 % the cheapest within it, else the most accurate) rather than using one global k, and spends that error per pixel by each luminaire's share of the point-light pre-pass (a per-pixel RMS budget of 1 %).\n\n";
     s += "![distance sweep](./sweep_distance.png)\n\n![angle sweep](./sweep_angle.png)\n\n";
     s += "## Error against time\n\n![CPU](./error_vs_time_cpu.png)\n\n![GPU](./error_vs_time_gpu.png)\n\n";
     s += &format!("## Difference images, hardest near-field case ({hardest})\n\n![difference](./difference_near_field.png)\n\n");

@@ -78,12 +78,15 @@ struct LumU {
     info: [u32; 4],
     extra: [f32; 4],
     centroid: [f32; 4],
-    /// `auto`'s gauss4 node offsets and error model (shaders/auto.wgsl); filled only while the
-    /// method is `auto` ([`Renderer::fill_auto`]), zero otherwise.
+    /// `auto`'s gauss4 node offsets, gauss5 rule and error model (shaders/auto.wgsl); filled only
+    /// while the method is `auto` ([`Renderer::fill_auto`]), zero otherwise.
     gauss_u: [f32; 4],
     gauss_v: [f32; 4],
+    /// gauss5's axes ([`crate::shading::auto::gauss5_rule`]); g5_u.w its code.
+    g5_u: [f32; 4],
+    g5_v: [f32; 4],
     /// `auto`'s model ([`crate::shading::auto::Model`]): word ((side·3 + bin)·4 + τ)·2 + h holds the
-    /// cells' 2-bit tier codes, cells 16h … 16h + 15.
+    /// cells' 3-bit tier codes, cells 10h … 10h + 9 (bits 3·(cell − 10h)).
     auto_t: [[u32; 4]; 12],
     verts: [[f32; 4]; MAX_VERTS],
 }
@@ -121,14 +124,6 @@ pub struct DisplayParams {
 }
 
 /// The rectangle test of `shading::mc` (in f64, before the vertices are rounded to f32).
-fn is_rectangle(v: &[glam::DVec3]) -> bool {
-    if v.len() != 4 {
-        return false;
-    }
-    let (ex, ey) = (v[1] - v[0], v[3] - v[0]);
-    ex.dot(ey).abs() <= 1e-9 * ex.length() * ey.length() && ((v[2] - v[1]) - ey).length() <= 1e-9 * ey.length()
-}
-
 fn v4(v: glam::DVec3, w: f32) -> [f32; 4] {
     [v.x as f32, v.y as f32, v.z as f32, w]
 }
@@ -536,10 +531,12 @@ impl Renderer {
                 c90: v4(l.c90, l.max_cd_down_up.1 as f32),
                 grid: [g.c_start, g.c_step, g.g_start, g.g_step],
                 info: [*layer, g.nc, g.ng, l.polygon.len() as u32],
-                extra: [g.g_end, l.photometry.max_cd() as f32, l.diameter() as f32, is_rectangle(&l.polygon) as u32 as f32],
+                extra: [g.g_end, l.photometry.max_cd() as f32, l.diameter() as f32, crate::shading::geometry::is_rectangle(&l.polygon) as u32 as f32],
                 centroid: v4(l.centroid(), crate::shading::plane_eps(l) as f32),
                 gauss_u: [0.0; 4],
                 gauss_v: [0.0; 4],
+                g5_u: [0.0; 4],
+                g5_v: [0.0; 4],
                 auto_t: [[0; 4]; 12],
                 verts,
             });
@@ -598,15 +595,18 @@ impl Renderer {
             let (a, b) = crate::shading::auto::gauss_axes(l);
             u.gauss_u = v4(a, crate::shading::auto::circumradius(l) as f32);
             u.gauss_v = v4(b, 0.0);
+            let (g5u, g5v, code) = crate::shading::auto::gauss5_rule(l);
+            u.g5_u = v4(g5u, code as f32);
+            u.g5_v = v4(g5v, 0.0);
             let m = crate::shading::auto::model(l);
             for side in 0..2 {
                 for bin in 0..3 {
                     for tau in 0..4 {
-                        // the 34 bits of the cells as two words (types.wgsl)
+                        // the 51 bits of the cells as two words, 10 cells each (types.wgsl)
                         let bits = m.tiers[side][bin][tau];
                         let w = ((side * 3 + bin) * 4 + tau) * 2;
-                        u.auto_t[w / 4][w % 4] = bits as u32;
-                        u.auto_t[(w + 1) / 4][(w + 1) % 4] = (bits >> 32) as u32;
+                        u.auto_t[w / 4][w % 4] = (bits & ((1 << 30) - 1)) as u32;
+                        u.auto_t[(w + 1) / 4][(w + 1) % 4] = (bits >> 30) as u32;
                     }
                 }
             }

@@ -1,6 +1,6 @@
 //! `auto`: model no more than a scene needs (issue 6, item 3). Per pixel, a point-light pre-pass over
 //! every luminaire gives each one's share of the pixel's illuminance; a luminaire is then refined only
-//! as far as its share of the error budget requires, by the cheapest of four tiers that its own
+//! as far as its share of the error budget requires, by the cheapest of five tiers that its own
 //! measured error model says is accurate enough there.
 //!
 //! # Tiers
@@ -14,7 +14,18 @@
 //!    (size/d)²: against `reference` (examples/auto_lod.rs, CURVES=1), two office profiles at
 //!    k = d/size = 1.5 give RMS errors of 0.3 % (gauss4) vs 7 % (point) and 0.4–1.2 % for
 //!    `cubature-adaptive` — better than the near-field methods from k ≈ 1.5 on, at a third of the cost.
-//! 3. `cubature-adaptive` with one level, then 4. with two (its default) for the near field, where no
+//! 3. `gauss5` (3 to 9 lookups): a rule exact to degree 5 ([`gauss5_rule`], [`gauss5_node`]) — on a
+//!    rectangle the product of 3-node Gauss–Legendre along its long side and 1, 2 or 3 nodes across
+//!    (by its aspect), on any other polygon Stroud's seven-node disc rule mapped onto the ellipse of
+//!    its second moments. Its error falls as (size/d)⁶ (tests/shading_auto.rs, against Lambert's
+//!    closed form). Against `reference` with the model's directions (RMS; examples/auto_gauss5.rs), at k = 1 the office's
+//!    1.2 m line gives 0.16 % below it (50–90°) against gauss4's 1.4 % and the two-level cubature's
+//!    0.55 %; the office's 0.54 m disc 0.43 % against 0.93 % and 2.0 %. There the near-field tiers,
+//!    built on the polygon's vertices and foot point, are the less accurate: gauss5 takes over most
+//!    of the near field from k ≈ 0.7 on, at a tenth of its cost. In the bench's view of office-24 at
+//!    1 % the near-field luminaire-pixels fall from 0.745 to 0.278 per pixel (gauss5 0.77;
+//!    `cargo run --release --example auto_tiers`).
+//! 4. `cubature-adaptive` with one level, then 5. with two (its default) for the near field, where no
 //!    point rule holds.
 //!
 //! and, for a luminaire whose photometric centre lies behind p's horizon (n·(c − p) ≤ 0, so its
@@ -36,20 +47,20 @@
 //! the largest). A cell of distances [k_j, k_j+1) takes e_M = max(e_M(k_j), e_M(k_j+1)) (the last, k ≥ 64,
 //! its own), and for τ ∈ [`TAUS`] the cheapest tier whose e_M ≤ max(τ, min_M e_M): the cheapest within
 //! τ, or where none is, the most accurate (a looser τ never picks a dearer tier). Closer than k = 0.25
-//! the two-level tier. (Measuring costs 0.13 s a luminaire on this machine, 0.35 s the worst, once
-//! per photometry and shape; to 10⁻³ it was 0.18 / 0.62 s for the same model to four digits of the
+//! the two-level tier. (Measuring costs 0.15 s a luminaire on this machine, 0.44 s the worst of the 74
+//! files — `examples/auto_gauss5.rs` prints it; 0.13 / 0.35 s before gauss5 —, once per photometry and shape; to 10⁻³ it was 0.18 / 0.62 s for the same model to four digits of the
 //! bench's errors.) The near-field tiers are no better everywhere: for a profile with a sharp
 //! cut-off (rtappl_LINETIK-S, tight_focused.ies) four Gauss nodes beat the cubature's vertex and foot
-//! nodes from k ≈ 1 on (e.g. 2.8 % against 19 % at k = 2, 20–50°), and one level misses 1 % where two
-//! meet it. It depends on the profile and the polygon's shape, not the pose, and is cached per
+//! nodes from k ≈ 1 on (e.g. 2.8 % against 19 % at k = 2, 20–50°), gauss5 beats both near-field tiers
+//! for smooth profiles from k ≈ 0.7 on (tier 3), and one level misses 1 % where two meet it. It depends on the profile and the polygon's shape, not the pose, and is cached per
 //! (photometry, shape).
 //!
 //! # The budget (per pixel)
 //! With eᵢ the point estimates (dimming included), E = Σ eᵢ and n the number of luminaires with eᵢ > 0,
 //! luminaire i may err by aᵢ = tol · E / (eᵢ √n) of its own value: the errors of different luminaires
 //! have independent signs, so n errors of tol·E/√n each add up to an RMS of tol·E. The tier used is
-//! the first of point, gauss4 whose k_M(τ) ≤ k for the largest τ ∈ TAUS not above aᵢ (the smallest τ
-//! when aᵢ is below it), else the near-field tier. A luminaire whose centre is below the horizon or sends
+//! the model's for the cell of k, the elevation bin and the largest τ ∈ TAUS not above aᵢ (the
+//! smallest τ when aᵢ is below it). A luminaire whose centre is below the horizon or sends
 //! nothing towards p (eᵢ = 0) may still light p with the rest of its polygon: it is skipped when its
 //! bound Bᵢ (below) is under the allowance tol·E/√n; when its centre is behind the horizon it gets the
 //! clipped point where the point's k(τ) ≤ k for the τ of aᵢ = allowance/Bᵢ (its error was measured
@@ -92,8 +103,8 @@ pub const TAUS: [f64; 4] = [0.01, 0.03, 0.1, 0.3];
 /// Upper elevation bounds (degrees from the light plane) of the model's bins.
 pub const BINS_DEG: [f64; 3] = [20.0, 50.0, 90.0];
 
-/// A luminaire's measured error model (module comment): `tiers[side][bin][tau]` holds 2 bits per cell
-/// of distances (cell j in bits 2j, 2j + 1; [`cell`]) — the tier's [`Tier::code`] — in that elevation
+/// A luminaire's measured error model (module comment): `tiers[side][bin][tau]` holds 3 bits per cell
+/// of distances (cell j in bits 3j … 3j + 2; [`cell`]) — the tier's [`Tier::code`] — in that elevation
 /// bin on that side of the light plane (0 the nadir side, 1 the other), for the error level TAUS[tau].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Model {
@@ -103,7 +114,7 @@ pub struct Model {
 impl Model {
     /// The tier for (side, bin, tau index, distance cell).
     pub fn get(&self, side: usize, bin: usize, tau: usize, cell: usize) -> Tier {
-        Tier::from_code(((self.tiers[side][bin][tau] >> (2 * cell)) & 3) as u32)
+        Tier::from_code(((self.tiers[side][bin][tau] >> (3 * cell)) & 7) as u32)
     }
 }
 
@@ -124,6 +135,8 @@ pub const K0: f64 = 0.25;
 pub enum Tier {
     Point,
     Gauss4,
+    /// The degree-5 rule of 3 to 9 nodes ([`gauss5_rule`], module comment).
+    Gauss5,
     /// The clipped point (module comment): the centre behind the horizon, the polygon partly in front.
     Clipped,
     /// `cubature-adaptive` with [`NEAR_LEVELS`].
@@ -137,23 +150,25 @@ impl Tier {
         match self {
             Tier::Point => "point",
             Tier::Gauss4 => "gauss4",
+            Tier::Gauss5 => "gauss5",
             Tier::Clipped => "clipped-point",
             Tier::Near => "cubature-adaptive:1",
             Tier::Near2 => "cubature-adaptive",
         }
     }
-    /// The model's code of the tiers it chooses between, in order of cost (0 point, 1 gauss4, 2 near,
-    /// 3 near with two levels); the clipped point has none (it is not in the model).
+    /// The model's code of the tiers it chooses between, in order of cost (0 point, 1 gauss4,
+    /// 2 gauss5, 3 near, 4 near with two levels); the clipped point has none (it is not in the model).
     pub fn code(&self) -> u32 {
         match self {
             Tier::Point => 0,
             Tier::Gauss4 => 1,
-            Tier::Near | Tier::Clipped => 2,
-            Tier::Near2 => 3,
+            Tier::Gauss5 => 2,
+            Tier::Near | Tier::Clipped => 3,
+            Tier::Near2 => 4,
         }
     }
     fn from_code(c: u32) -> Tier {
-        [Tier::Point, Tier::Gauss4, Tier::Near, Tier::Near2][c.min(3) as usize]
+        [Tier::Point, Tier::Gauss4, Tier::Gauss5, Tier::Near, Tier::Near2][c.min(4) as usize]
     }
 }
 
@@ -195,6 +210,65 @@ pub fn gauss4(q: &Query) -> f64 {
     q.point_light(c + u + v, 0.25) + q.point_light(c + u - v, 0.25) + q.point_light(c - u + v, 0.25) + q.point_light(c - u - v, 0.25)
 }
 
+/// The gauss5 rule of a luminaire (module comment, tier 3): its two axis vectors and its code —
+/// 1, 2 or 3 for a rectangle (the half-side vectors, the longer first; 3 Gauss–Legendre nodes along
+/// the longer side and that many across it), 0 for any other polygon (Stroud's seven-node disc rule
+/// mapped onto the ellipse of the same second moments: the axes 2α e₁, 2β e₂ of [`gauss_axes`]).
+/// Across a rectangle: one node when it is under 1/8 as wide as long, two under 2/5, else three.
+pub fn gauss5_rule(lum: &Luminaire) -> (DVec3, DVec3, u32) {
+    let v = &lum.polygon;
+    if super::geometry::is_rectangle(v) {
+        let (a, b) = ((v[1] - v[0]) * 0.5, (v[3] - v[0]) * 0.5);
+        let (a, b) = if a.length() >= b.length() { (a, b) } else { (b, a) };
+        let r = b.length() / a.length();
+        return (a, b, if r < 0.125 { 1 } else if r < 0.4 { 2 } else { 3 });
+    }
+    let (a, b) = gauss_axes(lum);
+    (a * 2.0, b * 2.0, 0)
+}
+
+/// Node k of a gauss5 rule (its axes u, v and code, [`gauss5_rule`]): the offset from the centroid
+/// and the weight (the weights sum to 1); None past the last node.
+/// - Rectangles: the product of 3-node Gauss–Legendre along u (nodes 0, ±√(3/5), weights 8/18, 5/18)
+///   and the n-node rule across (n = code: 1 node 0, weight 1; 2 nodes ±1/√3, ½ each; 3 as along),
+///   node k = (i, j) = (k / n, k mod n): exact for x^a·y^b with a ≤ 5, b ≤ 2n − 1.
+/// - Other polygons: Stroud's S2 5-1 rule for the disc (Stroud 1971, *Approximate Calculation of
+///   Multiple Integrals*, p. 281): the centre with ¼ and six nodes on the circle of radius √(2/3)
+///   at 60° steps with ⅛ each, exact to degree 5 on the unit disc; mapped by (u, v), on any ellipse.
+pub fn gauss5_node(u: DVec3, v: DVec3, code: u32, k: u32) -> Option<(DVec3, f64)> {
+    if code == 0 {
+        if k == 0 {
+            return Some((DVec3::ZERO, 0.25));
+        }
+        if k > 6 {
+            return None;
+        }
+        let (s, c) = (f64::from(k - 1) * std::f64::consts::FRAC_PI_3).sin_cos();
+        let r = (2.0f64 / 3.0).sqrt();
+        return Some(((u * c + v * s) * r, 0.125));
+    }
+    let n = code.min(3);
+    if k >= 3 * n {
+        return None;
+    }
+    let gl3 = |i: u32| -> (f64, f64) { [(-(0.6f64).sqrt(), 5.0 / 18.0), (0.0, 8.0 / 18.0), ((0.6f64).sqrt(), 5.0 / 18.0)][i as usize] };
+    let (x, wx) = gl3(k / n);
+    let j = k % n;
+    let (y, wy) = match n {
+        1 => (0.0, 1.0),
+        2 => ([-1.0, 1.0][j as usize] / 3f64.sqrt(), 0.5),
+        _ => gl3(j),
+    };
+    Some((u * x + v * y, wx * wy))
+}
+
+/// The gauss5 rule (module comment, tier 3) at a prepared query.
+pub fn gauss5(q: &Query) -> f64 {
+    let (u, v, code) = gauss5_rule(q.lum);
+    let c = q.lum.centroid();
+    (0..9).map_while(|k| gauss5_node(u, v, code, k)).map(|(o, w)| q.point_light(c + o, w)).sum()
+}
+
 /// The model's distances k = |p − c|/size: 0.25·√2^j, j = 0 … 16 (0.25 to 64).
 pub fn k_grid() -> [f64; CELLS] {
     std::array::from_fn(|j| K0 * 2f64.powf(j as f64 / 2.0))
@@ -218,7 +292,7 @@ pub fn measure_model(lum: &Luminaire) -> Model {
     let c = lum.centroid();
     let (down, up) = lum.max_cd_down_up;
     // no light on a side: nothing to model (the bound culls it; the near tier otherwise)
-    let near_everywhere = (0..CELLS).fold(0u64, |w, j| w | (u64::from(Tier::Near.code()) << (2 * j)));
+    let near_everywhere = (0..CELLS).fold(0u64, |w, j| w | (u64::from(Tier::Near.code()) << (3 * j)));
     let mut model = Model { tiers: [[[near_everywhere; 4]; 3]; 2] };
     for (side, sign) in [(0usize, 1.0f64), (1, -1.0)] {
         if !([down, up][side] > 0.0) {
@@ -237,11 +311,11 @@ pub fn measure_model(lum: &Luminaire) -> Model {
             // rms[k][tier code]
             let mut rms = Vec::with_capacity(ks.len());
             for &k in &ks {
-                let mut v: Vec<(f64, [f64; 4])> = Vec::with_capacity(dirs.len());
+                let mut v: Vec<(f64, [f64; 5])> = Vec::with_capacity(dirs.len());
                 for d in &dirs {
                     let Some(q) = Query::new(lum, c + *d * (k * s), -*d) else { continue };
                     let t = super::sanitize(reference::eval_with(&q, 3e-3, 400).0);
-                    let e = [point::eval(&q), gauss4(&q), cubature_adaptive::eval(&q, NEAR_LEVELS), cubature_adaptive::eval(&q, NEAR2_LEVELS)];
+                    let e = [point::eval(&q), gauss4(&q), gauss5(&q), cubature_adaptive::eval(&q, NEAR_LEVELS), cubature_adaptive::eval(&q, NEAR2_LEVELS)];
                     v.push((t, e.map(super::sanitize)));
                 }
                 let tmax = v.iter().map(|x| x.0).fold(0.0, f64::max);
@@ -253,17 +327,17 @@ pub fn measure_model(lum: &Luminaire) -> Model {
                         (lit.iter().map(|x| ((x.1[t] - x.0) / x.0).powi(2)).sum::<f64>() / lit.len() as f64).sqrt()
                     }
                 };
-                rms.push([r(0), r(1), r(2), r(3)]);
+                rms.push([r(0), r(1), r(2), r(3), r(4)]);
             }
             for (ti, tau) in TAUS.iter().enumerate() {
                 let mut word = 0u64;
                 for j in 0..CELLS {
-                    let e: [f64; 4] = std::array::from_fn(|t| if j + 1 < CELLS { rms[j][t].max(rms[j + 1][t]) } else { rms[j][t] });
+                    let e: [f64; 5] = std::array::from_fn(|t| if j + 1 < CELLS { rms[j][t].max(rms[j + 1][t]) } else { rms[j][t] });
                     let best = e.iter().copied().fold(f64::INFINITY, f64::min);
                     let limit = tau.max(best);
                     // (NaN never: the values are sanitized; an all-NaN row would pick the dearest)
-                    let code = e.iter().position(|x| *x <= limit).unwrap_or(3) as u64;
-                    word |= code << (2 * j);
+                    let code = e.iter().position(|x| *x <= limit).unwrap_or(4) as u64;
+                    word |= code << (3 * j);
                 }
                 model.tiers[side][bi][ti] = word;
             }
@@ -351,6 +425,7 @@ fn eval_tier(t: Tier, q: &Query) -> f64 {
     match t {
         Tier::Point => point::eval(q),
         Tier::Gauss4 => gauss4(q),
+        Tier::Gauss5 => gauss5(q),
         Tier::Clipped => clipped_point(q),
         Tier::Near => cubature_adaptive::eval(q, NEAR_LEVELS),
         Tier::Near2 => cubature_adaptive::eval(q, NEAR2_LEVELS),
@@ -411,6 +486,7 @@ pub struct Stats {
     pub used: usize,
     pub point: usize,
     pub gauss4: usize,
+    pub gauss5: usize,
     pub clipped: usize,
     /// Both near-field tiers; `near2` the two-level one alone.
     pub near: usize,
@@ -462,6 +538,7 @@ pub fn illuminance_scene_tol(lums: &[(&Luminaire, f64)], point: DVec3, normal: D
             other => {
                 match other {
                     Tier::Gauss4 => st.gauss4 += 1,
+                    Tier::Gauss5 => st.gauss5 += 1,
                     Tier::Clipped => st.clipped += 1,
                     Tier::Near2 => {
                         st.near += 1;

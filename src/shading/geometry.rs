@@ -221,6 +221,16 @@ pub fn unit_direction(v: DVec3) -> Option<DVec3> {
     Some((v / m).normalize())
 }
 
+/// Whether the polygon is a rectangle (four vertices, v1 − v0 ⟂ v3 − v0 and v2 − v1 = v3 − v0, to 1e-9
+/// relative).
+pub fn is_rectangle(v: &[DVec3]) -> bool {
+    if v.len() != 4 {
+        return false;
+    }
+    let (ex, ey) = (v[1] - v[0], v[3] - v[0]);
+    ex.dot(ey).abs() <= 1e-9 * ex.length() * ey.length() && ((v[2] - v[1]) - ey).length() <= 1e-9 * ey.length()
+}
+
 fn normalize_or(v: DVec3, fallback: DVec3) -> DVec3 {
     let l = v.length();
     if l > 0.0 && l.is_finite() { v / l } else { fallback }
