@@ -322,7 +322,7 @@ fn auto_gauss5_rules_match_cpu() {
     assert_eq!(codes, [3, 2, 1, 0]);
     let lums: Vec<_> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
     let (e, gp, gn) = gpu_frame(&s, None, Method::parse("auto").unwrap());
-    let (mut used, mut worst) = ([0usize; 4], 0.0f64);
+    let (mut used, mut worst, mut over) = ([0usize; 4], 0.0f64, 0usize);
     for i in 0..e.len() {
         assert!(e[i].is_finite() && e[i] >= 0.0, "pixel {i} is {}", e[i]);
         if gp[i][3] < 0.0 {
@@ -334,10 +334,17 @@ fn auto_gauss5_rules_match_cpu() {
             continue;
         }
         used[((p.x / 3.0).floor() as usize).min(3)] += 1;
-        worst = worst.max((e[i] as f64 - cpu).abs() / cpu);
+        let rel = (e[i] as f64 - cpu).abs() / cpu;
+        worst = worst.max(rel);
+        if rel > 2e-4 {
+            over += 1;
+        }
     }
-    eprintln!("gauss5 at {used:?} pixels under the four luminaires; GPU against CPU worst {worst:.2e}");
+    let n: usize = used.iter().sum();
+    eprintln!("gauss5 at {used:?} pixels under the four luminaires; GPU against CPU worst {worst:.2e}, {over} over 2e-4");
     assert!(used.iter().all(|&n| n > 20), "gauss5 used at only {used:?} pixels");
-    // (a smooth rule: f32 against f64 only — 2e-5 here; a node 2 % off the disc rule's circle gave 1.9e-3)
-    assert!(worst <= 1e-3, "GPU against CPU where gauss5 is used: worst {worst}");
+    // A smooth rule: f32 against f64 only, 2e-5 (a node 2 % off the disc rule's circle: 1.9e-3). A
+    // pixel where another luminaire's tier flips at a cell's edge (f32 k against f64) differs by that
+    // tier change, within the tolerance; such pixels are few.
+    assert!(over * 100 <= n && worst <= TOL, "GPU against CPU where gauss5 is used: {over} of {n} pixels over 2e-4, worst {worst}");
 }

@@ -17,7 +17,8 @@
 //! 3. `gauss5` (3 to 9 lookups): a rule exact to degree 5 ([`gauss5_rule`], [`gauss5_node`]) — on a
 //!    rectangle the product of 3-node Gauss–Legendre along its long side and 1, 2 or 3 nodes across
 //!    (by its aspect), on any other polygon Stroud's seven-node disc rule mapped onto the ellipse of
-//!    its second moments. Its error falls as (size/d)⁶ (tests/shading_auto.rs, against Lambert's
+//!    its second moments (where that takes ≤ 4 nodes, a line's 3 × 1, the model never picks gauss4:
+//!    gauss5 is then no dearer). Its error falls as (size/d)⁶ (tests/shading_auto.rs, against Lambert's
 //!    closed form). Against `reference` with the model's directions (RMS; examples/auto_gauss5.rs), at k = 1 the office's
 //!    1.2 m line gives 0.16 % below it (50–90°) against gauss4's 1.4 % and the two-level cubature's
 //!    0.55 %; the office's 0.54 m disc 0.43 % against 0.93 % and 2.0 %. There the near-field tiers,
@@ -294,6 +295,8 @@ pub fn measure_model(lum: &Luminaire) -> Model {
     // no light on a side: nothing to model (the bound culls it; the near tier otherwise)
     let near_everywhere = (0..CELLS).fold(0u64, |w, j| w | (u64::from(Tier::Near.code()) << (3 * j)));
     let mut model = Model { tiers: [[[near_everywhere; 4]; 3]; 2] };
+    let (g5u, g5v, g5code) = gauss5_rule(lum);
+    let g5_nodes = (0..9).map_while(|k| gauss5_node(g5u, g5v, g5code, k)).count();
     for (side, sign) in [(0usize, 1.0f64), (1, -1.0)] {
         if !([down, up][side] > 0.0) {
             continue;
@@ -332,7 +335,11 @@ pub fn measure_model(lum: &Luminaire) -> Model {
             for (ti, tau) in TAUS.iter().enumerate() {
                 let mut word = 0u64;
                 for j in 0..CELLS {
-                    let e: [f64; 5] = std::array::from_fn(|t| if j + 1 < CELLS { rms[j][t].max(rms[j + 1][t]) } else { rms[j][t] });
+                    let mut e: [f64; 5] = std::array::from_fn(|t| if j + 1 < CELLS { rms[j][t].max(rms[j + 1][t]) } else { rms[j][t] });
+                    if g5_nodes <= 4 {
+                        // gauss5 is no dearer than gauss4 here (a line: 3 nodes): gauss4 is never the cheapest
+                        e[1] = f64::INFINITY;
+                    }
                     let best = e.iter().copied().fold(f64::INFINITY, f64::min);
                     let limit = tau.max(best);
                     // (NaN never: the values are sanitized; an all-NaN row would pick the dearest)
