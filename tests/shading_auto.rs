@@ -299,14 +299,15 @@ fn no_allowance_no_clipped_point() {
 
 #[test]
 fn where_no_tier_is_within_the_tolerance_auto_takes_the_most_accurate() {
-    // tight_focused.ies (a narrow beam) one to three sizes away: no tier is within 1 %, and the
-    // cubature's vertex and foot nodes err far more than four Gauss nodes across the beam's edge. The
+    // tight_focused.ies (a narrow beam) one to three sizes away: no tier is within 1 % (gauss5, the
+    // best, 1.17 %), and the cubature's vertex and foot nodes err far more than the Gauss rules across
+    // the beam's edge. The
     // single-luminaire `auto` (allowed 1 %) must come close to the best tier's error, not take the
     // one-level near tier as if it were exact (what the model of distance thresholds did).
     let ph = Arc::new(polylight::photometry::Photometry::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tight_focused.ies")).unwrap());
     let l = Luminaire::new(ph, DVec3::new(0.0, 0.0, 3.0), DVec3::NEG_Z, DVec3::X, None, 16).unwrap();
     let (s, c) = (l.diameter(), l.centroid());
-    let mut se = [0.0f64; 5]; // auto, point, gauss4, one level, two levels
+    let mut se = [0.0f64; 6]; // auto, point, gauss4, one level, two levels, gauss5
     let mut n = 0;
     for k in [1.5f64, 2.2, 3.0] {
         for el in [55.0f64, 70.0, 85.0] {
@@ -326,6 +327,7 @@ fn where_no_tier_is_within_the_tolerance_auto_takes_the_most_accurate() {
                     auto::gauss4(&q),
                     shading::illuminance(Method::CubatureAdaptive { levels: 1 }, &l, p, nn),
                     shading::illuminance(Method::CubatureAdaptive { levels: 2 }, &l, p, nn),
+                    auto::gauss5(&q),
                 ];
                 for (e, x) in se.iter_mut().zip(v) {
                     *e += ((x - r) / r).powi(2);
@@ -335,7 +337,7 @@ fn where_no_tier_is_within_the_tolerance_auto_takes_the_most_accurate() {
         }
     }
     let rms = se.map(|e| (e / n as f64).sqrt());
-    eprintln!("RMS relative error over {n} points: auto {:.4}, point {:.4}, gauss4 {:.4}, one level {:.4}, two levels {:.4}", rms[0], rms[1], rms[2], rms[3], rms[4]);
+    eprintln!("RMS relative error over {n} points: auto {:.4}, point {:.4}, gauss4 {:.4}, one level {:.4}, two levels {:.4}, gauss5 {:.4}", rms[0], rms[1], rms[2], rms[3], rms[4], rms[5]);
     let best = rms[1..].iter().copied().fold(f64::INFINITY, f64::min);
     assert!(n >= 30, "{n} points");
     assert!(best > 0.01, "a tier is within 1 % here ({best}): the case tests nothing");
