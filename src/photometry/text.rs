@@ -1,8 +1,8 @@
 //! The text of a photometric file, whatever encoding the tool that wrote it chose.
 //!
 //! Neither format fixes an encoding: EULUMDAT files come as ISO-8859-1 or Windows-1252 from most
-//! European tools, as UTF-8 from newer ones; LM-63-2019 (§5.2) asks for ASCII, yet older IES files
-//! carry the writer's code page, and a file saved as "Unicode" from a Windows editor is UTF-16.
+//! European tools, as UTF-8 from newer ones; LM-63 describes an ASCII file, yet IES files carry the
+//! writer's code page in their keywords, and a file saved as "Unicode" from a Windows editor is UTF-16.
 //! Both readers take their text from [`decode`], so both handle all of these alike:
 //!
 //! - a UTF-16 byte-order mark (FF FE little-endian, FE FF big-endian) — or, without one, a text
