@@ -588,7 +588,7 @@ impl Renderer {
         }
     }
 
-    /// Writes `auto`'s per-luminaire fields (gauss4 axes, error model; shading::auto) into the
+    /// Writes `auto`'s per-luminaire fields (gauss4 axes, gauss5 rule, error model; shading::auto) into the
     /// luminaire buffer.
     fn fill_auto(&mut self) {
         for (u, l) in self.lum_data.iter_mut().zip(&self.lum_src) {
@@ -891,7 +891,7 @@ impl Renderer {
 
     /// `auto`'s passes of one band and luminaire group (shaders/auto.wgsl, its execution note): clear
     /// the lists, classify every pixel (the point tier accumulated), turn the lists' lengths into
-    /// indirect sizes, then gauss4, the clipped point and the near field over their lists only. The pass timer's start is
+    /// indirect sizes, then the Gauss rules (gauss4, gauss5), the clipped point and the near field over their lists only. The pass timer's start is
     /// in the first band's classify pass, its end in the last band's near-field pass.
     /// `bg_lists` binds a spare buffer in place of the indirect sizes.
     fn encode_auto(&self, key: &str, enc: &mut wgpu::CommandEncoder, bg: &wgpu::BindGroup, bg_lists: &wgpu::BindGroup, rows: u32, first: bool, last: bool) {
@@ -916,7 +916,7 @@ impl Renderer {
             pass.set_bind_group(0, bg, &[]);
             pass.dispatch_workgroups(1, 1, 1);
         }
-        for (entry, offset, label) in [("auto_gauss", 0u64, "auto gauss4"), ("auto_clipped", 32, "auto clipped point"), ("auto_near", 16, "auto near field")] {
+        for (entry, offset, label) in [("auto_gauss", 0u64, "auto gauss rules"), ("auto_clipped", 32, "auto clipped point"), ("auto_near", 16, "auto near field")] {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(label), timestamp_writes: tw(false, last && entry == "auto_near") });
             pass.set_pipeline(pipe(entry));
             pass.set_bind_group(0, bg_lists, &[]);
