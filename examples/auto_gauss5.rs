@@ -22,20 +22,13 @@ fn main() {
         let _ = auto::measure_model(&lum);
         println!("{f}: {} vertices, size {s:.3} m, gauss5 rule {}, model measured in {:.3} s", lum.polygon.len(), auto::gauss5_rule(&lum).2, t0.elapsed().as_secs_f64());
         let (down, up) = lum.max_cd_down_up;
-        for (side, sign) in [(0usize, 1.0f64), (1, -1.0)] {
+        for side in 0..2 {
             if !([down, up][side] > 0.0) {
                 continue;
             }
-            let mut lo = 0.0;
-            for hi in auto::BINS_DEG {
-                let mut dirs = Vec::new();
-                for el in [lo + 0.15 * (hi - lo), 0.5 * (lo + hi), hi - 0.15 * (hi - lo)] {
-                    for phi in [0.0f64, 45.0, 90.0] {
-                        let (sa, ca) = f64::to_radians(el).sin_cos();
-                        let (sp, cp) = phi.to_radians().sin_cos();
-                        dirs.push((lum.c0 * cp + lum.c90 * sp) * ca + lum.nadir * (sign * sa));
-                    }
-                }
+            for (bin, hi) in auto::BINS_DEG.iter().enumerate() {
+                let lo = if bin == 0 { 0.0 } else { auto::BINS_DEG[bin - 1] };
+                let dirs = auto::model_directions(&lum, side, bin);
                 for k in [0.5, 0.71, 1.0, 1.41, 2.0] {
                     let mut v = vec![];
                     for d in &dirs {
@@ -56,7 +49,6 @@ fn main() {
                         r(4)
                     );
                 }
-                lo = hi;
             }
         }
     }

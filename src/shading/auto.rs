@@ -285,6 +285,24 @@ pub fn clipped_point(q: &Query) -> f64 {
     q.point_light(super::geometry::polygon_centroid(&q.clipped), (a_c / q.lum.area_m2).min(1.0))
 }
 
+/// The model's 9 directions from the centroid (unit vectors) in elevation bin `bin` on `side` of the
+/// light plane (0 the nadir side): elevations at 15 %, 50 % and 85 % of the bin, azimuths 0°, 45°, 90°
+/// from C0 (module comment).
+pub fn model_directions(lum: &Luminaire, side: usize, bin: usize) -> Vec<DVec3> {
+    let sign = if side == 0 { 1.0 } else { -1.0 };
+    let lo = if bin == 0 { 0.0 } else { BINS_DEG[bin - 1] };
+    let hi = BINS_DEG[bin];
+    let mut dirs = Vec::with_capacity(9);
+    for el in [lo + 0.15 * (hi - lo), 0.5 * (lo + hi), hi - 0.15 * (hi - lo)] {
+        for phi in [0.0f64, 45.0, 90.0] {
+            let (sa, ca) = f64::to_radians(el).sin_cos();
+            let (sp, cp) = phi.to_radians().sin_cos();
+            dirs.push((lum.c0 * cp + lum.c90 * sp) * ca + lum.nadir * (sign * sa));
+        }
+    }
+    dirs
+}
+
 /// Measures a luminaire's error model (module comment). Deterministic; a few hundred `reference`
 /// evaluations.
 pub fn measure_model(lum: &Luminaire) -> Model {
@@ -297,20 +315,12 @@ pub fn measure_model(lum: &Luminaire) -> Model {
     let mut model = Model { tiers: [[[near_everywhere; 4]; 3]; 2] };
     let (g5u, g5v, g5code) = gauss5_rule(lum);
     let g5_nodes = (0..9).map_while(|k| gauss5_node(g5u, g5v, g5code, k)).count();
-    for (side, sign) in [(0usize, 1.0f64), (1, -1.0)] {
+    for side in 0..2 {
         if !([down, up][side] > 0.0) {
             continue;
         }
-        let mut lo = 0.0;
-        for (bi, hi) in BINS_DEG.iter().enumerate() {
-            let mut dirs = Vec::new();
-            for el in [lo + 0.15 * (hi - lo), 0.5 * (lo + hi), hi - 0.15 * (hi - lo)] {
-                for phi in [0.0f64, 45.0, 90.0] {
-                    let (sa, ca) = f64::to_radians(el).sin_cos();
-                    let (sp, cp) = phi.to_radians().sin_cos();
-                    dirs.push((lum.c0 * cp + lum.c90 * sp) * ca + lum.nadir * (sign * sa));
-                }
-            }
+        for bi in 0..BINS_DEG.len() {
+            let dirs = model_directions(lum, side, bi);
             // rms[k][tier code]
             let mut rms = Vec::with_capacity(ks.len());
             for &k in &ks {
@@ -348,7 +358,6 @@ pub fn measure_model(lum: &Luminaire) -> Model {
                 }
                 model.tiers[side][bi][ti] = word;
             }
-            lo = *hi;
         }
     }
     model
