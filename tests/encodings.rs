@@ -69,3 +69,33 @@ fn a_utf16_ies_file_is_an_ies_file_and_its_errors_name_the_line() {
     let e = Photometry::parse(&bad).unwrap_err().to_string();
     assert!(e.contains("line 8"), "{e}");
 }
+
+/// The rules of photometry::text on short texts: the four UTF-16 forms, UTF-8 with and without a BOM,
+/// Windows-1252 bytes, and the edge cases.
+#[test]
+fn every_encoding_gives_the_same_text() {
+    let s = "IESNA:LM-63-2002\r\n[MANUFAC] Müller – Lüx €\r\nTILT=NONE\r\n";
+    for le in [true, false] {
+        for bom in [true, false] {
+            assert_eq!(text::decode(&utf16(s, le, bom)), s, "UTF-16 le={le} bom={bom}");
+        }
+    }
+    assert_eq!(text::decode(s.as_bytes()), s);
+    assert_eq!(text::decode(&[b"\xef\xbb\xbf".as_slice(), s.as_bytes()].concat()), s);
+    // Windows-1252 bytes: ü = 0xFC, – = 0x96, € = 0x80
+    let cp: Vec<u8> = "IESNA:LM-63-2002\r\n[MANUFAC] M\u{1}ller \u{2} L\u{1}x \u{3}\r\nTILT=NONE\r\n"
+        .bytes()
+        .map(|b| match b {
+            1 => 0xfc,
+            2 => 0x96,
+            3 => 0x80,
+            b => b,
+        })
+        .collect();
+    assert_eq!(text::decode(&cp), s);
+    // the undefined 0x81 keeps its C1 code point; a lone byte is not UTF-16
+    assert_eq!(text::decode(b"a\x81"), "a\u{81}");
+    assert_eq!(text::decode(b"a\0"), "a\0");
+    // an odd trailing byte of UTF-16 is dropped, an unpaired surrogate becomes U+FFFD
+    assert_eq!(text::decode(&[0xff, 0xfe, b'a', 0, 0x00, 0xd8, b'b', 0, 7]), "a\u{fffd}b");
+}
