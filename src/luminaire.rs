@@ -43,6 +43,8 @@ pub struct Luminaire {
     pub max_cd_down_up: (f64, f64),
     /// `auto`'s error model, kept after first use ([`crate::shading::auto::model`]).
     pub auto_model: std::sync::OnceLock<crate::shading::auto::Model>,
+    /// `auto`'s Gauss-rule nodes in this pose, kept after first use ([`crate::shading::auto::rules`]).
+    pub auto_rules: std::sync::OnceLock<crate::shading::auto::Rules>,
 }
 
 /// Largest world coordinate (m) of a luminaire's position and polygon: a pose farther from the origin
@@ -249,7 +251,7 @@ impl Luminaire {
             ));
         }
         let max_cd_down_up = photometry.max_cd_down_up();
-        Ok(Luminaire { photometry, position, nadir, c0, c90, polygon: poly, area_m2: area, warnings, max_cd_down_up, auto_model: Default::default() })
+        Ok(Luminaire { photometry, position, nadir, c0, c90, polygon: poly, area_m2: area, warnings, max_cd_down_up, auto_model: Default::default(), auto_rules: Default::default() })
     }
 
     /// A world direction in the luminaire frame: x = c0, y = c90, z = −nadir (docs/conventions.md).

@@ -592,10 +592,11 @@ impl Renderer {
     /// luminaire buffer.
     fn fill_auto(&mut self) {
         for (u, l) in self.lum_data.iter_mut().zip(&self.lum_src) {
-            let (a, b) = crate::shading::auto::gauss_axes(l);
+            let rules = crate::shading::auto::rules(l);
+            let (a, b) = rules.gauss4;
             u.gauss_u = v4(a, crate::shading::auto::circumradius(l) as f32);
             u.gauss_v = v4(b, 0.0);
-            let (g5u, g5v, code) = crate::shading::auto::gauss5_rule(l);
+            let (g5u, g5v, code) = rules.gauss5;
             u.g5_u = v4(g5u, code as f32);
             u.g5_v = v4(g5v, 0.0);
             let m = crate::shading::auto::model(l);

@@ -204,9 +204,23 @@ pub fn gauss_axes(lum: &Luminaire) -> (DVec3, DVec3) {
     (e1 * l1.max(0.0).sqrt(), e2 * l2.max(0.0).sqrt())
 }
 
+/// A luminaire's Gauss-rule data in its pose: gauss4's offsets ([`gauss_axes`]) and gauss5's rule
+/// ([`gauss5_rule`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rules {
+    pub gauss4: (DVec3, DVec3),
+    pub gauss5: (DVec3, DVec3, u32),
+}
+
+/// The luminaire's [`Rules`], computed on first use and kept in it (they depend on the pose, so unlike
+/// the model they are not shared between moved copies).
+pub fn rules(lum: &Luminaire) -> Rules {
+    *lum.auto_rules.get_or_init(|| Rules { gauss4: gauss_axes(lum), gauss5: gauss5_rule(lum) })
+}
+
 /// The four-node rule (module comment, tier 2) at a prepared query.
 pub fn gauss4(q: &Query) -> f64 {
-    let (u, v) = gauss_axes(q.lum);
+    let (u, v) = rules(q.lum).gauss4;
     let c = q.lum.centroid();
     q.point_light(c + u + v, 0.25) + q.point_light(c + u - v, 0.25) + q.point_light(c - u + v, 0.25) + q.point_light(c - u - v, 0.25)
 }
@@ -265,7 +279,7 @@ pub fn gauss5_node(u: DVec3, v: DVec3, code: u32, k: u32) -> Option<(DVec3, f64)
 
 /// The gauss5 rule (module comment, tier 3) at a prepared query.
 pub fn gauss5(q: &Query) -> f64 {
-    let (u, v, code) = gauss5_rule(q.lum);
+    let (u, v, code) = rules(q.lum).gauss5;
     let c = q.lum.centroid();
     (0..9).map_while(|k| gauss5_node(u, v, code, k)).map(|(o, w)| q.point_light(c + o, w)).sum()
 }
