@@ -161,7 +161,11 @@ fn ca_rot(t: CaTri) -> CaTri {
 }
 
 fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f32 {
-    let qy = make_query(li, p, n);
+    return ca_query_illuminance(li, make_query(li, p, n));
+}
+
+// E of a prepared query (make_query; its clipped polygon in `clip`): cubature+ltc shares the query.
+fn ca_query_illuminance(li: u32, qy: Query) -> f32 {
     if (!qy.valid || qy.nclip == 0u) {
         return 0.0;
     }

@@ -22,12 +22,15 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     out.e = 0.0;
     out.spec = 0.0;
     // E: cubature-adaptive (its default budget; cubature_adaptive.wgsl composed with its
-    // `method_illuminance` renamed). It runs make_query itself; the query is made again here (same
-    // clipped polygon in `clip`).
-    var rng = 0u;
-    let e = adaptive_illuminance(li, p, n, &rng);
+    // `method_illuminance` renamed) of the same query, whose clipped polygon stays in `clip`.
     let qy = make_query(li, p, n);
     if (!qy.valid || qy.nclip == 0u) {
+        return out;
+    }
+    let e = ca_query_illuminance(li, qy);
+    out.e = e;
+    // A matte point (F₀ = 0) has no specular term.
+    if (!(f0 > 0.0)) {
         return out;
     }
     let nadir = lums[li].nadir.xyz;
@@ -48,10 +51,6 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
         if (omega > 0.0) {
             omega_p = omega_p + omega;
         }
-    }
-    out.e = e;
-    if (!(f0 > 0.0)) {
-        return out;
     }
     let pp = 0.5 * abs(psum);
     var lbar = 0.0;
