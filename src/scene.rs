@@ -12,7 +12,9 @@
 //! ```
 //!
 //! Every field is validated and a bad one gets one error naming it (`luminaires[2].nadir: expected 3
-//! finite numbers`). `polygon` (optional) is the luminous polygon in **world** coordinates (convex,
+//! finite numbers`); so does a field the format does not know (`camera.fov: unknown field (known: …)`),
+//! which would otherwise be dropped without a word. Keys starting with `_` or `$`, and `name`,
+//! `description`, `comment` at the top, are annotations and pass. `polygon` (optional) is the luminous polygon in **world** coordinates (convex,
 //! planar, at least 3 vertices), as `Luminaire::new` takes it; without it the polygon comes from the
 //! file's luminous opening. `dimming` (default 1) scales the intensity. `exposure` multiplies the
 //! luminance in cd/m² before the tone map (1 − e^(−x)); `method` is a `polylight shade` method name.
@@ -172,6 +174,19 @@ fn req<'a>(o: &'a Map<String, Value>, key: &str, field: &str) -> Result<&'a Valu
     o.get(key).ok_or_else(|| err(&format!("{field}.{key}"), "missing"))
 }
 
+/// Refuses a key of `o` outside `known` (a misspelt field would otherwise be dropped without a word):
+/// one error naming it and the known ones. Keys that start with `_` or `$` are annotations and pass
+/// (JSON has no comments), as do `name`, `description` and `comment` at the top level (`field` "").
+pub(crate) fn known_keys(o: &Map<String, Value>, field: &str, known: &[&str]) -> Result<(), String> {
+    for k in o.keys() {
+        let note = k.starts_with('_') || k.starts_with('$') || (field.is_empty() && ["name", "description", "comment"].contains(&k.as_str()));
+        if !note && !known.contains(&k.as_str()) {
+            return Err(err(&join(field, k), format!("unknown field (known: {})", known.join(", "))));
+        }
+    }
+    Ok(())
+}
+
 fn join(field: &str, key: &str) -> String {
     if field.is_empty() { key.to_string() } else { format!("{field}.{key}") }
 }
@@ -199,7 +214,7 @@ impl Scene {
                 return Ok(a.clone());
             }
             let bytes = loader(p)?;
-            let ph = Photometry::parse(&bytes).map_err(|e| format!("{p}: {e}"))?;
+            let ph = Photometry::parse_named(p, &bytes).map_err(|e| format!("{p}: {e}"))?;
             let a = Arc::new(ph);
             cache.insert(p.to_string(), a.clone());
             Ok(a)
@@ -209,9 +224,11 @@ impl Scene {
     /// Parses a scene from a JSON value; `photometry` resolves a path to a loaded photometry.
     pub fn from_value(v: &Value, photometry: &mut dyn FnMut(&str) -> Result<Arc<Photometry>, String>) -> Result<Scene, String> {
         let top = obj(v, "scene")?;
+        known_keys(top, "", &["room", "boxes", "luminaires", "camera", "exposure", "method"])?;
         // room
         let room_v = top.get("room").ok_or_else(|| err("room", "missing"))?;
         let room_o = obj(room_v, "room")?;
+        known_keys(room_o, "room", &["size", "reflectance", "materials"])?;
         let size = get_vec3(req(room_o, "size", "room")?, "room.size")?;
         if !(size.x > 0.0 && size.y > 0.0 && size.z > 0.0) {
             return Err(err("room.size", "every extent must be > 0"));
@@ -220,6 +237,7 @@ impl Scene {
             None => Reflectance { floor: 0.2, walls: 0.5, ceiling: 0.7 },
             Some(r) => {
                 let ro = obj(r, "room.reflectance")?;
+                known_keys(ro, "room.reflectance", &["floor", "walls", "ceiling"])?;
                 let one = |k: &str, d: f64| -> Result<f64, String> {
                     match ro.get(k) {
                         None => Ok(d),
@@ -255,6 +273,7 @@ impl Scene {
             for (i, bv) in arr.iter().enumerate() {
                 let f = format!("boxes[{i}]");
                 let bo = obj(bv, &f)?;
+                known_keys(bo, &f, &["min", "max", "reflectance", "roughness", "specular"])?;
                 let min = get_vec3(req(bo, "min", &f)?, &join(&f, "min"))?;
                 let max = get_vec3(req(bo, "max", &f)?, &join(&f, "max"))?;
                 if !(max.x > min.x && max.y > min.y && max.z > min.z) {
@@ -286,6 +305,7 @@ impl Scene {
             },
             Some(c) => {
                 let co = obj(c, "camera")?;
+                known_keys(co, "camera", &["position", "target", "up", "fov_y_deg"])?;
                 let position = get_vec3(req(co, "position", "camera")?, "camera.position")?;
                 let target = get_vec3(req(co, "target", "camera")?, "camera.target")?;
                 let up = match co.get("up") {
@@ -487,6 +507,7 @@ fn push_face(out: &mut Vec<Triangle>, lo: DVec3, hi: DVec3, axis: usize, side: u
 
 fn parse_luminaire(v: &Value, f: &str, photometry: &mut dyn FnMut(&str) -> Result<Arc<Photometry>, String>) -> Result<SceneLuminaire, String> {
     let o = obj(v, f)?;
+    known_keys(o, f, &["photometry", "position", "nadir", "c0", "polygon", "dimming"])?;
     let path = req(o, "photometry", f)?.as_str().ok_or_else(|| err(&join(f, "photometry"), "expected a path (string)"))?.to_string();
     let position = get_vec3(req(o, "position", f)?, &join(f, "position"))?;
     let nadir = match o.get("nadir") {

@@ -33,7 +33,7 @@ fn js_err(e: impl std::fmt::Display) -> JsError {
 /// The error names the file: `"NAME: line L: message"`.
 #[wasm_bindgen(js_name = photometryInfo)]
 pub fn photometry_info(name: &str, bytes: &[u8]) -> Result<String, JsError> {
-    let p = Photometry::parse(bytes).map_err(|e| JsError::new(&format!("{name}: {e}")))?;
+    let p = Photometry::parse_named(name, bytes).map_err(|e| JsError::new(&format!("{name}: {e}")))?;
     Ok(crate::cli::info::info_json(&p).to_string())
 }
 
@@ -41,7 +41,7 @@ pub fn photometry_info(name: &str, bytes: &[u8]) -> Result<String, JsError> {
 /// without WebGPU (the `<polylight-viewer>` fallback draws them on a 2-D canvas).
 #[wasm_bindgen(js_name = polarSamplesOf)]
 pub fn polar_samples_of(name: &str, bytes: &[u8], n: usize) -> Result<Vec<f64>, JsError> {
-    let p = Photometry::parse(bytes).map_err(|e| JsError::new(&format!("{name}: {e}")))?;
+    let p = Photometry::parse_named(name, bytes).map_err(|e| JsError::new(&format!("{name}: {e}")))?;
     Ok(polar_samples(&p, n))
 }
 
@@ -221,7 +221,7 @@ impl App {
     /// Returns its info JSON (`polylight info --json`). On error the library is unchanged.
     #[wasm_bindgen(js_name = loadPhotometry)]
     pub fn load_photometry(&mut self, name: &str, bytes: &[u8]) -> Result<String, JsError> {
-        let p = Photometry::parse(bytes).map_err(|e| JsError::new(&format!("{name}: {e}")))?;
+        let p = Photometry::parse_named(name, bytes).map_err(|e| JsError::new(&format!("{name}: {e}")))?;
         let info = crate::cli::info::info_json(&p).to_string();
         self.library.insert(name.to_string(), Arc::new(p));
         Ok(info)

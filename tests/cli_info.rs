@@ -113,3 +113,35 @@ fn polar_png_shows_both_plane_curves() {
     }
     assert!(red > 100 && blue > 100, "curves drawn: red {red}, blue {blue}");
 }
+
+#[test]
+fn a_file_named_ies_that_is_not_one_is_told_what_an_ies_file_lacks() {
+    let dir = std::env::temp_dir().join(format!("polylight-info-ext-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let garbled = dir.join("garbled.IES");
+    std::fs::write(&garbled, "not a photometric file\n\x01\x02 12 34\n").unwrap();
+    let out = bin().arg("info").arg(&garbled).output().unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("TILT") && !err.contains("company"), "{err}");
+    // an EULUMDAT file under a .ies name still reads (its content decides first)
+    let ldt = std::fs::read(data_files().into_iter().find(|p| p.extension().is_some_and(|e| e == "ldt")).unwrap()).unwrap();
+    let renamed = dir.join("really_an_ldt.ies");
+    std::fs::write(&renamed, ldt).unwrap();
+    assert!(bin().arg("info").arg(&renamed).output().unwrap().status.success());
+}
+
+#[test]
+fn a_closed_stdout_is_no_panic() {
+    use std::process::Stdio;
+    let f = data_files().into_iter().next().unwrap();
+    // the reader has gone before anything is written (`polylight info F | true`)
+    let mut child = bin().arg("info").arg(&f).arg("--json").stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked") && out.status.code() == Some(1), "{:?}: {err}", out.status);
+    // --help is an answer, not an error
+    let out = bin().args(["info", "--help"]).output().unwrap();
+    assert!(out.status.success() && String::from_utf8_lossy(&out.stdout).contains("usage: polylight info"));
+}

@@ -388,6 +388,12 @@ fn errors_name_line_token_and_field() {
     expect_err(&replace_token(7, "3"), &["line 4, token 7", "units type is 3"]);
     expect_err(&replace_token(3, "NaN"), &["line 4, token 3", "candela multiplier is NaN", "not a finite number"]);
     expect_err(&replace_token(8, "inf"), &["line 4, token 8", "luminous opening width"]);
+    // negative factors would make every intensity negative; absurd opening sizes (> 1 km)
+    expect_err(&replace_token(3, "-2"), &["line 4, token 3", "candela multiplier is -2, expected ≥ 0"]);
+    expect_err(&replace_token(11, "-1"), &["line 5, token 11", "ballast factor is -1, expected ≥ 0"]);
+    expect_err(&replace_token(8, "1e300"), &["line 4, token 8", "luminous opening width is 1e300", "at most"]);
+    expect_err(&replace_token(10, "-2000"), &["line 4, token 10", "luminous opening height is -2000"]);
+    assert!(parse_str(&replace_token(9, "999")).is_ok(), "999 m is still a size");
     // angles: not ascending, out of range
     expect_err(&replace_token(16, "30"), &["line 6, token 16", "vertical angle 3 is 30", "not greater than the previous angle 45"]);
     expect_err(&replace_token(16, "200"), &["line 6, token 16", "vertical angle 3 is 200", "0 to 180"]);

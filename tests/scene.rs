@@ -143,3 +143,33 @@ fn nadir_and_c0_of_any_nonzero_length_are_directions() {
         assert!(e.contains(want), "{ptr}: got '{e}', want '{want}'");
     }
 }
+
+#[test]
+fn unknown_fields_are_named_and_annotations_pass() {
+    // a misspelt key would otherwise be dropped without a word
+    for (ptr, key, want) in [
+        ("", "camra", "camra: unknown field (known: room, boxes, luminaires, camera, exposure, method)"),
+        ("/room", "sise", "room.sise: unknown field"),
+        ("/room/reflectance", "wall", "room.reflectance.wall: unknown field"),
+        ("/boxes/0", "colour", "boxes[0].colour: unknown field"),
+        ("/luminaires/1", "dimmming", "luminaires[1].dimmming: unknown field"),
+        ("/camera", "fov", "camera.fov: unknown field"),
+    ] {
+        let mut v = base();
+        v.pointer_mut(ptr).unwrap().as_object_mut().unwrap().insert(key.into(), serde_json::json!(1));
+        let e = load(&v).err().unwrap_or_else(|| panic!("{ptr}/{key}: accepted"));
+        assert!(e.contains(want), "{ptr}/{key}: got '{e}', want '{want}'");
+    }
+    let mut v = base();
+    let top = v.as_object_mut().unwrap();
+    for k in ["name", "description", "comment", "_note", "$schema"] {
+        top.insert(k.into(), serde_json::json!("x"));
+    }
+    v.pointer_mut("/luminaires/0").unwrap().as_object_mut().unwrap().insert("_id".into(), serde_json::json!(7));
+    let s = load(&v).unwrap();
+    // and what the scene writes it reads back
+    assert!(Scene::from_value(&s.to_json(), &mut |_p: &str| Ok(s.luminaires[0].luminaire.photometry.clone())).is_ok());
+    let mut v = base();
+    v.pointer_mut("/room").unwrap().as_object_mut().unwrap().insert("name".into(), serde_json::json!("x"));
+    assert!(load(&v).unwrap_err().contains("room.name: unknown field"), "annotation names pass at the top only");
+}

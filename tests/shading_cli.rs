@@ -121,3 +121,78 @@ fn a_query_without_luminaire_or_position_puts_the_luminaire_at_the_origin() {
     assert_eq!(&out[1]["illuminance_lx"], want, "{}", out[1]);
     assert!(out[3]["error"].as_str().unwrap().contains("luminaire: expected an object"), "{}", out[3]);
 }
+
+/// `shade` on raw bytes (a line that is not UTF-8 cannot be a `&str`).
+fn shade_bytes(input: &[u8]) -> (Vec<Value>, String, i32) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_polylight"))
+        .arg("shade")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("run polylight");
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    let out = child.wait_with_output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines = text.lines().map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON: {l}: {e}"))).collect();
+    (lines, String::from_utf8_lossy(&out.stderr).into_owned(), out.status.code().unwrap_or(-1))
+}
+
+#[test]
+fn a_line_that_is_not_utf8_is_that_lines_error_and_the_stream_goes_on() {
+    let q = format!(r#"{{"photometry": "{}", "point": [0,0,-1], "normal": [0,0,1], "methods": ["point"]}}"#, data("pear.ies"));
+    let mut input = q.as_bytes().to_vec();
+    input.extend_from_slice(b"\n{\"photometry\": \"x\xff.ies\"}\n");
+    input.extend_from_slice(q.as_bytes());
+    input.extend_from_slice(b"\r\n");
+    let (lines, stderr, code) = shade_bytes(&input);
+    assert_eq!(code, 0, "{stderr}");
+    assert_eq!(lines.len(), 3, "{lines:?}");
+    assert!(lines[1]["error"].as_str().unwrap().starts_with("line 2: not UTF-8"), "{lines:?}");
+    assert_eq!(lines[0], lines[2], "a CRLF line reads as its LF twin");
+    assert!(lines[2]["illuminance_lx"]["point"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn unknown_fields_are_errors_dimming_scales_and_warnings_are_answered() {
+    let f = data("pear.ies");
+    let q = |lum: &str, extra: &str| format!(r#"{{"photometry": "{f}", "luminaire": {lum}, "point": [0,0,-1], "normal": [0,0,1], "methods": ["point", "cubature"]{extra}}}"#);
+    let input = [
+        q(r#"{"position": [0,0,0]}"#, ""),
+        q(r#"{"position": [0,0,0], "dimming": 0.25}"#, ""),
+        q(r#"{"position": [0,0,0], "dimming": -1}"#, ""),
+        q(r#"{"position": [0,0,0], "positon": [0,0,1]}"#, ""),
+        q(r#"{"position": [0,0,0]}"#, r#", "nromal": [0,0,1]"#),
+        q(r#"{"position": [0,0,0]}"#, r#", "_comment": "annotations pass""#),
+        format!(r#"{{"photometry": "{}", "point": [0,0,-1], "normal": [0,0,1], "methods": ["point"]}}"#, data("defined.ies")),
+    ]
+    .join("\n");
+    let (a, code) = shade(&input);
+    assert_eq!(code, 0);
+    let e = |i: usize, m: &str| a[i]["illuminance_lx"][m].as_f64().unwrap();
+    for m in ["point", "cubature"] {
+        assert!((e(1, m) - 0.25 * e(0, m)).abs() <= 1e-12 * e(0, m), "{a:?}");
+        assert_eq!(e(5, m), e(0, m));
+    }
+    assert!(a[2]["error"].as_str().unwrap().contains("luminaire.dimming"), "{a:?}");
+    assert!(a[3]["error"].as_str().unwrap().contains("luminaire.positon: unknown field"), "{a:?}");
+    assert!(a[4]["error"].as_str().unwrap().contains("nromal: unknown field"), "{a:?}");
+    assert!(a[0].get("warnings").is_none(), "{a:?}");
+    // defined.ies states a point-sized opening: a small square, with a warning (issue 3, item 1)
+    let w = a[6]["warnings"].as_array().unwrap_or_else(|| panic!("{a:?}"));
+    assert!(w.iter().any(|x| x.as_str().unwrap().contains("square")), "{w:?}");
+}
+
+#[test]
+fn an_eye_behind_the_surface_sees_no_luminance() {
+    let f = data("pear.ies");
+    let q = |eye: &str| format!(r#"{{"photometry": "{f}", "luminaire": {{"position": [0,0,3]}}, "point": [0.5,0.2,0], "normal": [0,0,1], "methods": ["point", "cubature"], "eye": {eye}, "material": {{"albedo": 0.5, "roughness": 0.3, "specular": 0.04}}}}"#);
+    let (a, _) = shade(&[q("[2,2,1]"), q("[2,2,0]"), q("[2,2,-1]")].join("\n"));
+    let l = |i: usize| a[i]["luminance_cd_m2"].as_object().unwrap_or_else(|| panic!("{a:?}")).clone();
+    assert!(l(0).values().all(|v| v.as_f64().unwrap() > 0.0), "{a:?}");
+    for i in [1, 2] {
+        assert_eq!(l(i).len(), l(0).len());
+        assert!(l(i).values().all(|v| v.as_f64().unwrap() == 0.0), "eye in or behind the tangent plane: {a:?}");
+        assert!(a[i]["illuminance_lx"]["point"].as_f64().unwrap() > 0.0, "the illuminance does not depend on the eye");
+    }
+}

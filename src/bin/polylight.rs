@@ -27,7 +27,11 @@ fn main() -> ExitCode {
         "grid" => polylight::cli::grid::run(rest),
         "bench" => polylight::cli::bench::run(rest),
         "-h" | "--help" | "help" => {
-            print!("{USAGE}");
+            polylight::cli::print_out(USAGE);
+            0
+        }
+        "-V" | "--version" | "version" => {
+            polylight::cli::print_out(&format!("polylight {}\n", env!("CARGO_PKG_VERSION")));
             0
         }
         other => {

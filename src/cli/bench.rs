@@ -70,7 +70,7 @@ pub fn run(args: &[String]) -> u8 {
                 i += 1;
             }
             "-h" | "--help" => {
-                println!("{USAGE}");
+                crate::cli::print_out(&format!("{USAGE}\n"));
                 return 0;
             }
             other => {
@@ -87,7 +87,7 @@ pub fn run(args: &[String]) -> u8 {
     let o = Options { quick, out, write_docs, command, sizes, frames, luminaires };
     match run_bench(&o, &mut |s: &str| eprintln!("{s}")) {
         Ok(rows) => {
-            println!("{} rows written to {}", rows.len(), o.out.display());
+            crate::cli::print_out(&format!("{} rows written to {}\n", rows.len(), o.out.display()));
             0
         }
         Err(e) => {

@@ -14,7 +14,7 @@ pub fn run(args: &[String]) -> u8 {
         let val = |i: usize| args.get(i + 1).cloned().ok_or_else(|| format!("{a}: missing value"));
         let r: Result<(), String> = match a {
             "-h" | "--help" => {
-                println!("usage: polylight fit-ltc [--out public/ltc/ggx.bin] [--size 64] [--samples {}]", ltc::FIT_SAMPLES);
+                crate::cli::print_out(&format!("usage: polylight fit-ltc [--out public/ltc/ggx.bin] [--size 64] [--samples {}]\n", ltc::FIT_SAMPLES));
                 return 0;
             }
             "--out" => val(i).map(|v| out = v),

@@ -2,9 +2,10 @@
 //! the work plane as lighting designers check a room (EN 12464-1 style). Prints
 //! `{"e_avg_lx", "e_min_lx", "e_max_lx", "u0", "points"}` and writes a CSV `x_m,y_m,z_m,illuminance_lx`.
 //!
-//! Grid: at height H (default 0.75 m) over the whole room floor, points S apart (default 0.25 m), the
-//! set centred in the room so that, when the room's extent is a multiple of S, the outer points lie half
-//! a spacing from the walls: n = max(1, ⌊d/S⌋) points per axis at x_i = (d − n·S)/2 + S/2 + i·S.
+//! Grid: at height H (default 0.75 m) over the whole room floor, points at most S apart (default
+//! 0.25 m) with the outer ones half a spacing from the walls, as EN 12464-1 lays out its grids (the
+//! spacing is the largest allowed, the count per axis is rounded up): n = max(1, ⌈d/S⌉) points per
+//! axis at x_i = (i + ½)·d/n — S apart exactly where d is a multiple of S.
 //! Each point's illuminance is the sum over the scene's luminaires of dimming × E(method, point, +Z)
 //! (direct light, `shading::illuminance`, the same function `polylight shade` answers with).
 //! Uniformity U0 = Emin / Eavg (0 when Eavg is 0). The browser computes the same through
@@ -41,7 +42,9 @@ impl WorkPlane {
     pub fn csv(&self) -> String {
         let mut s = String::from("x_m,y_m,z_m,illuminance_lx\n");
         for (p, e) in &self.points {
-            s += &format!("{},{},{},{}\n", p.x, p.y, p.z, e);
+            // coordinates to the nanometre: (i + ½)·d/n prints 1.3, not 1.2999999999999998
+            let c = |x: f64| (x * 1e9).round() / 1e9;
+            s += &format!("{},{},{},{}\n", c(p.x), c(p.y), c(p.z), e);
         }
         s
     }
@@ -118,9 +121,9 @@ pub fn isolux_levels(min: f64, max: f64, n: usize) -> Vec<f64> {
 
 /// Grid coordinates along one axis of extent `d` (see the module comment).
 pub fn axis_points(d: f64, spacing: f64) -> Vec<f64> {
-    let n = ((d / spacing + 1e-9).floor() as usize).max(1);
-    let off = (d - n as f64 * spacing) / 2.0;
-    (0..n).map(|i| (off + spacing * (i as f64 + 0.5)).clamp(0.0, d)).collect()
+    let n = ((d / spacing - 1e-9).ceil() as usize).max(1);
+    let step = d / n as f64;
+    (0..n).map(|i| (step * (i as f64 + 0.5)).clamp(0.0, d)).collect()
 }
 
 /// Computes the work plane of `scene` with `method` at `height` and `spacing` (metres).
@@ -210,10 +213,13 @@ const USAGE: &str = "usage: polylight grid SCENE.json [--method M] [--height H] 
 /// Runs the subcommand; returns the process exit code.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn run(args: &[String]) -> u8 {
+    if args.iter().any(|a| a == "-h" || a == "--help") {
+        return if crate::cli::print_out(&format!("{USAGE}\n")) { 0 } else { 1 };
+    }
     match run_inner(args) {
         Ok(()) => 0,
         Err(e) => {
-            println!("{}", json!({ "error": e }));
+            crate::cli::print_out(&format!("{}\n", json!({ "error": e })));
             eprintln!("polylight grid: {e}");
             1
         }
@@ -256,7 +262,9 @@ fn run_inner(args: &[String]) -> Result<(), String> {
     if let Some(out) = csv {
         std::fs::write(&out, wp.csv()).map_err(|e| format!("{out}: cannot write: {e}"))?;
     }
-    println!("{}", wp.summary_json());
+    if !crate::cli::print_out(&format!("{}\n", wp.summary_json())) {
+        return Err("stdout: cannot write the summary".into());
+    }
     Ok(())
 }
 
@@ -319,11 +327,14 @@ mod tests {
         let p = axis_points(6.0, 0.5);
         assert_eq!(p.len(), 12);
         assert!((p[0] - 0.25).abs() < 1e-12 && (p[11] - 5.75).abs() < 1e-12);
-        // not a multiple: centred, symmetric
+        // not a multiple: ⌈1/0.3⌉ = 4 points 0.25 apart (≤ S), the outer ones half of that from the walls
         let q = axis_points(1.0, 0.3);
-        assert_eq!(q.len(), 3);
-        assert!((q[0] - (1.0 - q[2])).abs() < 1e-12);
-        assert!((q[1] - 0.5).abs() < 1e-12);
+        assert_eq!(q.len(), 4);
+        assert!((q[0] - 0.125).abs() < 1e-12 && (q[3] - 0.875).abs() < 1e-12);
+        assert!(q.windows(2).all(|w| (w[1] - w[0] - 0.25).abs() < 1e-12));
+        let r = axis_points(6.0, 0.7);
+        assert_eq!(r.len(), 9);
+        assert!((r[0] - 6.0 / 18.0).abs() < 1e-12 && (6.0 - r[8] - r[0]).abs() < 1e-12);
         // spacing larger than the room: one point in the middle
         assert_eq!(axis_points(1.0, 5.0), vec![0.5]);
     }

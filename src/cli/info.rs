@@ -78,6 +78,7 @@ pub fn run(args: &[String]) -> u8 {
     while i < args.len() {
         match args[i].as_str() {
             "--json" => as_json = true,
+            "-h" | "--help" => return if crate::cli::print_out("usage: polylight info FILE [--json] [--polar OUT.png]\n") { 0 } else { 1 },
             "--polar" => {
                 i += 1;
                 match args.get(i) {
@@ -102,17 +103,13 @@ pub fn run(args: &[String]) -> u8 {
             return fail(as_json, &format!("{out}: {e}"));
         }
     }
-    if as_json {
-        println!("{}", info_json(&p));
-    } else {
-        print!("{}", text(&p, &file));
-    }
-    0
+    let shown = if as_json { format!("{}\n", info_json(&p)) } else { text(&p, &file) };
+    if crate::cli::print_out(&shown) { 0 } else { 1 }
 }
 
 fn fail(as_json: bool, msg: &str) -> u8 {
     if as_json {
-        println!("{}", json!({ "error": msg }));
+        crate::cli::print_out(&format!("{}\n", json!({ "error": msg })));
     }
     eprintln!("{msg}");
     1

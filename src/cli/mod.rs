@@ -8,3 +8,20 @@ pub mod render;
 pub mod grid;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
+
+/// Writes `text` to stdout and flushes it. A closed pipe (`polylight info F | head -c 10`) or a full
+/// disk is not a panic (Rust's `println!` panics on them): false, with the reason on stderr
+/// (none for a closed pipe, whose reader has gone on purpose).
+pub fn print_out(text: &str) -> bool {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|_| out.flush()) {
+        Ok(()) => true,
+        Err(e) => {
+            if e.kind() != std::io::ErrorKind::BrokenPipe {
+                eprintln!("polylight: writing to stdout: {e}");
+            }
+            false
+        }
+    }
+}

@@ -68,6 +68,9 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
 
 /// Runs the subcommand; returns the process exit code.
 pub fn run(args: &[String]) -> u8 {
+    if args.iter().any(|a| a == "-h" || a == "--help") {
+        return if crate::cli::print_out(&format!("{USAGE}\n")) { 0 } else { 1 };
+    }
     match run_inner(args) {
         Ok(()) => 0,
         Err(e) => {
@@ -133,7 +136,7 @@ fn run_inner(args: &[String]) -> Result<(), String> {
         draw_scale_bar(&mut pm, scale, signed);
     }
     pm.save_png(&a.out).map_err(|e| format!("{}: cannot write: {e}", a.out.display()))?;
-    eprintln!("wrote {} ({}x{}, method {}, view {:?}, {} frame(s))", a.out.display(), a.width, a.height, method.name(), a.view, r.frames().0);
+    eprintln!("wrote {} ({}x{}, method {}, view {:?}, {} frame(s))", a.out.display(), a.width, a.height, method.label(), a.view, r.frames().0);
     Ok(())
 }
 

@@ -7,7 +7,11 @@
 //! file's luminous area; a query without `luminaire` or without its `position` puts the luminous
 //! centre at the origin in the file's own frame: nadir −Z, C0 along +X). The answer, one line per query and in order, is
 //! `{"illuminance_lx": {"<method>": lux, …}}` keyed by the method names as given ("all" = every method,
-//! [`Method::all`]), or `{"error": "line N: <field>: …"}`; the next line is answered either way.
+//! [`Method::all`]), or `{"error": "line N: <field>: …"}`; the next line is answered either way (a
+//! line that is not UTF-8 too). `luminaire.dimming` (default 1, ≥ 0) scales the intensity as in a
+//! scene. A field the query format does not know is an error naming it (a misspelt `luminare` would
+//! otherwise put the luminaire at the origin without a word). When building the luminaire warned (a
+//! point-sized opening became a small square, …) the answer adds `"warnings": ["…"]`.
 //! Photometry files are read once per path.
 //!
 //! Glossy surfaces (issue 7): a query may add `"eye": [x, y, z]` and `"material": {"albedo": 0.5,
@@ -69,6 +73,7 @@ impl Cache {
 pub fn answer(line: &str, cache: &mut Cache) -> Result<String, String> {
     let v: Value = serde_json::from_str(line).map_err(|e| format!("not a JSON object: {e}"))?;
     let o = v.as_object().ok_or("not a JSON object")?;
+    crate::scene::known_keys(o, "", &["photometry", "luminaire", "point", "normal", "methods", "eye", "material"])?;
     let path = match o.get("photometry") {
         Some(Value::String(s)) => s.clone(),
         Some(other) => return Err(format!("photometry: expected a file path (string), got {}", short(other))),
@@ -79,6 +84,15 @@ pub fn answer(line: &str, cache: &mut Cache) -> Result<String, String> {
         Some(Value::Object(m)) => m,
         None | Some(Value::Null) => &empty,
         Some(other) => return Err(format!("luminaire: expected an object, got {}", short(other))),
+    };
+    crate::scene::known_keys(lo, "luminaire", &["position", "nadir", "c0", "polygon", "ngon", "dimming"])?;
+    // dimming (default 1, ≥ 0) scales the intensity, as in a scene
+    let dimming = match lo.get("dimming") {
+        None => 1.0,
+        Some(x) => match x.as_f64() {
+            Some(d) if d >= 0.0 && d.is_finite() => d,
+            _ => return Err(format!("luminaire.dimming: expected a number ≥ 0, got {}", short(x))),
+        },
     };
     let position = match lo.get("position") {
         Some(x) => vec3(x, "luminaire.position")?,
@@ -124,7 +138,7 @@ pub fn answer(line: &str, cache: &mut Cache) -> Result<String, String> {
                 if s == "all" {
                     methods.extend(Method::all().into_iter().map(|m| (m.name(), m)));
                 } else {
-                    let m = Method::parse(s).map_err(|e| format!("methods[{i}]: {e}"))?;
+                    let m = Method::parse(s).map_err(|e| if e.starts_with("unknown method") { format!("methods[{i}]: {e}, or \"all\"") } else { format!("methods[{i}]: {e}") })?;
                     methods.push((s.to_string(), m));
                 }
             }
@@ -164,7 +178,7 @@ pub fn answer(line: &str, cache: &mut Cache) -> Result<String, String> {
     let photometry = cache.get(&path)?;
     let lum = Luminaire::new(photometry, position, nadir, c0, polygon, ngon)?;
     let ms: Vec<Method> = methods.iter().map(|(_, m)| *m).collect();
-    let values = shading::illuminance_many(&ms, &lum, point, normal);
+    let values: Vec<f64> = shading::illuminance_many(&ms, &lum, point, normal).into_iter().map(|e| e * dimming).collect();
     // Keys in the order asked (a repeated name is answered once, at its first place).
     let mut out = String::from("{\"illuminance_lx\":{");
     let mut seen = std::collections::HashSet::new();
@@ -192,7 +206,7 @@ pub fn answer(line: &str, cache: &mut Cache) -> Result<String, String> {
             }
         }
         let ms: Vec<Method> = lm.iter().map(|(_, m)| *m).collect();
-        let values = shading::luminance_many(&ms, &lum, point, normal, eye, &mat);
+        let values: Vec<f64> = shading::luminance_many(&ms, &lum, point, normal, eye, &mat).into_iter().map(|l| l * dimming).collect();
         out += ",\"luminance_cd_m2\":{";
         for (k, ((name, _), l)) in lm.iter().zip(values).enumerate() {
             if k > 0 {
@@ -204,6 +218,10 @@ pub fn answer(line: &str, cache: &mut Cache) -> Result<String, String> {
         }
         out += "}";
     }
+    if !lum.warnings.is_empty() {
+        out += ",\"warnings\":";
+        out += &serde_json::to_string(&lum.warnings).unwrap_or_else(|_| "[]".into());
+    }
     out += "}";
     Ok(out)
 }
@@ -212,7 +230,7 @@ pub fn answer(line: &str, cache: &mut Cache) -> Result<String, String> {
 pub fn run(args: &[String]) -> u8 {
     if let Some(a) = args.first() {
         if a == "-h" || a == "--help" {
-            println!("usage: polylight shade < queries.jsonl\n{}", HELP);
+            crate::cli::print_out(&format!("usage: polylight shade < queries.jsonl\n{HELP}\n"));
             return 0;
         }
         eprintln!("polylight shade: unexpected argument '{a}' (queries are read from stdin)");
@@ -222,18 +240,24 @@ pub fn run(args: &[String]) -> u8 {
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     let mut cache = Cache::default();
-    for (i, line) in stdin.lock().lines().enumerate() {
-        let line = match line {
-            Ok(l) => l,
+    // Lines as bytes: one that is not UTF-8 is that line's error, not the end of the stream.
+    for (i, bytes) in stdin.lock().split(b'\n').enumerate() {
+        let bytes = match bytes {
+            Ok(b) => b,
             Err(e) => {
                 eprintln!("polylight shade: reading stdin: {e}");
                 return 1;
             }
         };
-        if line.trim().is_empty() {
+        let decoded = std::str::from_utf8(&bytes).map(|s| s.strip_suffix('\r').unwrap_or(s));
+        if decoded.is_ok_and(|l| l.trim().is_empty()) {
             continue;
         }
-        let text = match answer(&line, &mut cache) {
+        let reply = match decoded {
+            Ok(line) => answer(line, &mut cache),
+            Err(e) => Err(format!("not UTF-8 text (byte {} of the line)", e.valid_up_to() + 1)),
+        };
+        let text = match reply {
             Ok(s) => s,
             Err(e) => serde_json::json!({ "error": format!("line {}: {e}", i + 1) }).to_string(),
         };

@@ -53,6 +53,8 @@ pub const MAX_CANDELA: f64 = 1e15;
 
 /// Feet → metres (units type 1).
 const FEET: f64 = 0.3048;
+/// Largest luminous opening size, metres (1 km; the EULUMDAT reader's limit is 1e6 mm).
+const MAX_OPENING_M: f64 = 1e3;
 
 /// One value of the number stream after the TILT line.
 #[derive(Debug, Clone, Copy)]
@@ -344,16 +346,25 @@ pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
     // Line 10.
     let (lamps, _) = st.count("number of lamps", 1_000_000)?;
     let (lumens, lumens_t) = st.number("lumens per lamp")?;
-    let (multiplier, _) = st.number("candela multiplier")?;
+    let (multiplier, multiplier_t) = st.number("candela multiplier")?;
     let (nv, _) = st.count("number of vertical angles", MAX_VERTICAL_ANGLES)?;
     let (nh, _) = st.count("number of horizontal angles", MAX_HORIZONTAL_ANGLES)?;
     let (ptype, ptype_t) = st.code("photometric type", &[1, 2, 3], "1 (type C), 2 (type B) or 3 (type A)")?;
     let (units, _) = st.code("units type", &[1, 2], "1 (feet) or 2 (metres)")?;
-    let (w, _) = st.number("luminous opening width")?;
-    let (l, _) = st.number("luminous opening length")?;
-    let (h, _) = st.number("luminous opening height")?;
+    // The opening's sizes: up to MAX_OPENING_M (as the EULUMDAT reader's 1e6 mm) in the file's units.
+    let mut size = |field: &str| -> Result<f64, ParseError> {
+        let (v, t) = st.number(field)?;
+        let max = MAX_OPENING_M / if units == 1 { FEET } else { 1.0 };
+        if v.abs() > max {
+            return Err(err(&t, format!("{field} is {}, expected at most {max:e} {} in size", t.text, if units == 1 { "feet" } else { "metres" })));
+        }
+        Ok(v)
+    };
+    let w = size("luminous opening width")?;
+    let l = size("luminous opening length")?;
+    let h = size("luminous opening height")?;
     // Line 11.
-    let (ballast, _) = st.number("ballast factor")?;
+    let (ballast, ballast_t) = st.number("ballast factor")?;
     let (third, third_t) = st.number(if year >= 2019 {
         "file generation type"
     } else if year >= 1995 {
@@ -368,6 +379,15 @@ pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
 
     // Multipliers (module comment): candela multiplier × ballast factor (× 1986/1991 ballast-lamp factor).
     let blp = if year < 1995 { third } else { 1.0 };
+    // A negative factor would make every intensity negative: an error (0 loads, with a warning below).
+    for (v, t, field) in [(multiplier, &multiplier_t, "candela multiplier"), (ballast, &ballast_t, "ballast factor")] {
+        if v < 0.0 {
+            return Err(err(t, format!("{field} is {}, expected ≥ 0", t.text)));
+        }
+    }
+    if year < 1995 && blp < 0.0 {
+        return Err(err(&third_t, format!("ballast-lamp photometric factor is {}, expected ≥ 0", third_t.text)));
+    }
     if year >= 2019 {
         metadata.push(("FILE_GENERATION_TYPE".to_string(), third_t.text.to_string()));
     } else if year >= 1995 && (third - 1.0).abs() > 1e-9 {
@@ -378,13 +398,11 @@ pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
     }
     if multiplier == 0.0 {
         warnings.push("the candela multiplier is 0: every intensity is 0".to_string());
-    } else if multiplier < 0.0 {
-        warnings.push(format!("the candela multiplier is negative ({multiplier}): every intensity reads as 0"));
     }
-    if ballast <= 0.0 {
+    if ballast == 0.0 {
         warnings.push(format!("the ballast factor is {ballast}: every intensity reads as 0"));
     }
-    if year < 1995 && blp <= 0.0 {
+    if year < 1995 && blp == 0.0 {
         warnings.push(format!("the ballast-lamp photometric factor is {blp}: every intensity reads as 0"));
     }
     if watts < 0.0 {

@@ -253,10 +253,32 @@ impl Photometry {
         }
     }
 
+    /// [`Photometry::parse`] for a file called `name`: where the content's format fails and the name's
+    /// extension (`.ies`, `.ldt`, any case) says the other one, the extension's reader is tried too,
+    /// and its error is the one reported (an empty or garbled `x.ies` is told what an IES file lacks,
+    /// not what an EULUMDAT header does). A name without either extension changes nothing.
+    pub fn parse_named(name: &str, bytes: &[u8]) -> Result<Photometry, ParseError> {
+        let ext = name.rsplit_once('.').map(|(_, e)| e.to_ascii_lowercase());
+        let by_name = match ext.as_deref() {
+            Some("ies") => Some(Format::Ies),
+            Some("ldt") | Some("eul") => Some(Format::Ldt),
+            _ => None,
+        };
+        let detected = detect_format(bytes);
+        let first = Photometry::parse(bytes);
+        match (first, by_name) {
+            (Err(_), Some(f)) if f != detected => match f {
+                Format::Ies => ies::parse(bytes),
+                Format::Ldt => ldt::parse(bytes),
+            },
+            (r, _) => r,
+        }
+    }
+
     /// Reads a file from disk; errors are prefixed with the path.
     pub fn load(path: &std::path::Path) -> Result<Photometry, String> {
         let bytes = std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))?;
-        Photometry::parse(&bytes).map_err(|e| format!("{}: {e}", path.display()))
+        Photometry::parse_named(&path.to_string_lossy(), &bytes).map_err(|e| format!("{}: {e}", path.display()))
     }
 
     /// Checks the expanded grid's invariants; parsers call this last. Returns the first violation.

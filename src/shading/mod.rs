@@ -118,20 +118,21 @@ impl Method {
                     return Ok(Method::Auto { tol_permille: pm as u32 });
                 }
                 if let Some(n) = other.strip_prefix("cubature-adaptive:") {
-                    let l: u32 = n.parse().map_err(|_| format!("method '{other}': the level count '{n}' is not a whole number"))?;
-                    if l > cubature_adaptive::MAX_LEVELS {
+                    // (digits past u32's range are a count out of range, not "not a whole number")
+                    let l: u64 = n.parse().map_err(|_| format!("method '{other}': the level count '{n}' is not a whole number"))?;
+                    if l > cubature_adaptive::MAX_LEVELS as u64 {
                         return Err(format!("method '{other}': the level count must be 0 to {}", cubature_adaptive::MAX_LEVELS));
                     }
-                    Method::CubatureAdaptive { levels: l }
+                    Method::CubatureAdaptive { levels: l as u32 }
                 } else if let Some(n) = other.strip_prefix("mc:") {
-                    let s: u32 = n.parse().map_err(|_| format!("method '{other}': the sample count '{n}' is not a whole number"))?;
-                    if s == 0 || s > MC_MAX_SAMPLES {
+                    let s: u64 = n.parse().map_err(|_| format!("method '{other}': the sample count '{n}' is not a whole number"))?;
+                    if s == 0 || s > MC_MAX_SAMPLES as u64 {
                         return Err(format!("method '{other}': the sample count must be 1 to {MC_MAX_SAMPLES}"));
                     }
-                    Method::Mc { samples: s }
+                    Method::Mc { samples: s as u32 }
                 } else {
                     return Err(format!(
-                        "unknown method '{other}' (known: point, structured, mrp, closest, cubature-eq9, cubature, cubature-dotout, mc, mc:N, reference, lambert, cubature-adaptive, cubature-adaptive:N, auto, auto:T, cubature+ltc, specular-reference, all)"
+                        "unknown method '{other}' (known: point, structured, mrp, closest, cubature-eq9, cubature, cubature-dotout, mc, mc:N, reference, lambert, cubature-adaptive, cubature-adaptive:N, auto, auto:T, cubature+ltc, specular-reference)"
                     ));
                 }
             }
@@ -330,7 +331,8 @@ fn eval(method: Method, q: &Query) -> f64 {
 
 /// Luminance (cd/m²) that the point sends towards `eye` (world) for a surface of `material`:
 /// ρE/π for the diffuse methods; ρE/π + the GGX specular term for `cubature+ltc` (LTC table
-/// [`ltc::LtcTable::builtin`]) and `specular-reference`. Never NaN, Inf or negative.
+/// [`ltc::LtcTable::builtin`]) and `specular-reference`; 0 for an eye behind the surface (the surface is
+/// opaque and one-sided). Never NaN, Inf or negative.
 pub fn luminance(method: Method, lum: &Luminaire, point: DVec3, normal: DVec3, eye: DVec3, material: &ggx::Material) -> f64 {
     luminance_many(&[method], lum, point, normal, eye, material)[0]
 }
@@ -341,6 +343,10 @@ pub fn luminance_many(methods: &[Method], lum: &Luminaire, point: DVec3, normal:
         return vec![0.0; methods.len()];
     };
     let v = eye - point;
+    // An eye behind the surface (v·n ≤ 0) sees its other side: this one sends it nothing.
+    if !(v.dot(q.n) > 0.0) {
+        return vec![0.0; methods.len()];
+    }
     let rho = if material.albedo.is_finite() { material.albedo.clamp(0.0, 1.0) } else { 0.0 };
     methods
         .iter()
@@ -376,6 +382,9 @@ mod tests {
         assert_eq!(Method::Mc { samples: 64 }.name(), "mc");
         assert!(Method::parse("mc:0").is_err());
         assert!(Method::parse("mc:x").is_err());
+        assert!(Method::parse("mc:99999999999").unwrap_err().contains("must be 1 to"));
+        assert!(Method::parse("cubature-adaptive:99999999999").unwrap_err().contains("must be 0 to"));
+        assert!(!Method::parse("bogus").unwrap_err().contains("all"), "render and grid take no \"all\"");
         assert!(Method::parse("bogus").unwrap_err().contains("bogus"));
         assert_eq!(Method::all().len(), 12);
         assert_eq!(Method::parse("cubature-adaptive").unwrap(), Method::CubatureAdaptive { levels: 2 });
