@@ -1,4 +1,4 @@
-//! Wall time per frame of `point`, `cubature`, `cubature+ltc` and `cubature-adaptive` in the glossy office
+//! Wall time per frame of `point`, `cubature`, `cubature+ltc`, `cubature-adaptive:1`, `auto` and `auto+ltc` in the glossy office
 //! (public/scenes/office_glossy.json), interleaved so that the machine's load hits them alike.
 //! cargo run --release --example ltc_gpu_speed [W H ROUNDS]
 use polylight::gpu::{Renderer, native};
@@ -16,7 +16,11 @@ fn main() {
     let mut r = Renderer::new(device, queue, wgpu::TextureFormat::Rgba8Unorm);
     r.resize(w, h).unwrap();
     r.set_scene(&sc).unwrap();
-    let methods = [Method::Point, Method::Cubature, Method::CubatureLtc, Method::CubatureAdaptive { levels: 1 }];
+    // METHODS=a,b,… instead (the first is the ratios' base, the second the "× cubature" column's)
+    let methods: Vec<Method> = match std::env::var("METHODS") {
+        Ok(l) => l.split(',').map(|m| Method::parse(m).unwrap()).collect(),
+        Err(_) => vec![Method::Point, Method::Cubature, Method::CubatureLtc, Method::CubatureAdaptive { levels: 1 }, Method::Auto { tol_permille: 10 }, Method::AutoLtc { tol_permille: 10 }],
+    };
     let mut times = vec![Vec::new(); methods.len()];
     for round in 0..rounds + 1 {
         for (i, m) in methods.iter().enumerate() {

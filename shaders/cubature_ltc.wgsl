@@ -33,39 +33,28 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     if (!(f0 > 0.0)) {
         return out;
     }
+    out.spec = cubature_ltc_spec(li, qy, p, eye, rough, f0, e);
+    return out;
+}
+
+// The specular term of a valid query with clipped polygon (in `clip`) for F₀ > 0; `e` its E, or < 0:
+// the E of the composition's `ltc_lazy_e` (cubature+ltc: cubature-adaptive's, the same value; auto+ltc:
+// auto's) is then computed only where the estimate needs L̄, in the fallback
+// (cubature_ltc::specular_lazy).
+fn cubature_ltc_spec(li: u32, qy: Query, p: vec3f, eye: vec3f, rough: f32, f0: f32, e_in: f32) -> f32 {
+    var e = e_in;
     let nadir = lums[li].nadir.xyz;
     let a_inv = 1.0 / lums[li].nadir.w;
     let m = qy.nclip;
-    let tol = fan_tol(li);
-    // Ω_P = Σ Ω_T over the fan (the fallback's blend) and P = the clipped polygon's projected solid
-    // angle (Lambert's edge sum): L̄ = E / P.
-    var omega_p = 0.0;
-    var psum = 0.0;
-    for (var t = 0u; t < m; t = t + 1u) {
-        let b = clip[select(t + 1u, 0u, t + 1u == m)] - qy.p;
-        psum = psum + lambert_edge(clip[t] - qy.p, b, qy.n);
-        if (!(fan_area2(qy.q, m, t, nadir) > tol)) {
-            continue;
-        }
-        let omega = solid_angle(qy.q - qy.p, clip[t] - qy.p, b);
-        if (omega > 0.0) {
-            omega_p = omega_p + omega;
-        }
-    }
-    let pp = 0.5 * abs(psum);
-    var lbar = 0.0;
-    if (pp > 0.0 && e > 0.0 && pp < 3.0e38) {
-        lbar = e / pp;
-    }
     let vw = eye - p;
     let vl = length(vw);
     if (!(vl > 0.0)) {
-        return out;
+        return 0.0;
     }
     let vn = vw / vl;
     let cos_v = dot(qy.n, vn);
     if (!(cos_v > 0.0)) {
-        return out;
+        return 0.0;
     }
     let fr = ltc_view_frame(qy.n, vn);
     let t1 = fr[0];
@@ -77,7 +66,7 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     let cell = ltc_lookup(cos_v, rough);
     let ff = ltc_integrate(cell.minv, m);
     if (!(ff > 0.0)) {
-        return out;
+        return 0.0;
     }
     let mm = ltc_inverse(cell.minv);
     let pos = lums[li].pos.xyz;
@@ -123,12 +112,35 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
         }
     }
     if (hits > 0u) {
-        out.spec = max(ls / f32(hits), 0.0) * cell.norm * ff;
-        return out;
+        return max(ls / f32(hits), 0.0) * cell.norm * ff;
     }
     // No sample met the polygon: the representative point x_rp (M·ẑ = the third column of M meeting
     // the light plane, clamped into the clipped polygon), L = u·L̄ + (1 − u)·L(x_rp),
     // u = min(1, BLEND_GAIN·ff / (D(ω_rp)·Ω_P)), F at x_rp.
+    let tol = fan_tol(li);
+    // Ω_P = Σ Ω_T over the fan (the fallback's blend) and P = the clipped polygon's projected solid
+    // angle (Lambert's edge sum): L̄ = E / P.
+    var omega_p = 0.0;
+    var psum = 0.0;
+    for (var t = 0u; t < m; t = t + 1u) {
+        let b = clip[select(t + 1u, 0u, t + 1u == m)] - qy.p;
+        psum = psum + lambert_edge(clip[t] - qy.p, b, qy.n);
+        if (!(fan_area2(qy.q, m, t, nadir) > tol)) {
+            continue;
+        }
+        let omega = solid_angle(qy.q - qy.p, clip[t] - qy.p, b);
+        if (omega > 0.0) {
+            omega_p = omega_p + omega;
+        }
+    }
+    let pp = 0.5 * abs(psum);
+    if (e < 0.0) {
+        e = ltc_lazy_e(li, qy);
+    }
+    var lbar = 0.0;
+    if (pp > 0.0 && e > 0.0 && pp < 3.0e38) {
+        lbar = e / pp;
+    }
     let dl = mm[2];
     var dir = t1 * dl.x + t2 * dl.y + qy.n * dl.z;
     dir = dir / max(length(dir), 1e-30);
@@ -146,8 +158,7 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     let w = x - qy.p;
     let wl = length(w);
     if (!(wl > 0.0)) {
-        out.spec = lbar * (f0 * cell.norm + (1.0 - f0) * cell.fresnel) * ff;
-        return out;
+        return lbar * (f0 * cell.norm + (1.0 - f0) * cell.fresnel) * ff;
     }
     let wu = w / wl;
     let h = normalize(vn + wu);
@@ -164,8 +175,7 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
         }
     }
     let lrp = intensity_towards(li, -wu) * a_inv / max(abs(dot(wu, nadir)), LTC_COS_OUT_MIN);
-    out.spec = (u * lbar + (1.0 - u) * lrp) * max(mag, 0.0) * ff;
-    return out;
+    return (u * lbar + (1.0 - u) * lrp) * max(mag, 0.0) * ff;
 }
 
 fn ltc_inverse(a: mat3x3f) -> mat3x3f {

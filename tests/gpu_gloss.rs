@@ -198,3 +198,56 @@ fn specular_reference_converges_to_cpu() {
     eprintln!("specular-reference GPU (32 frames) vs CPU: {n} pixels, sum ratio {:.4}, RMS relative {rms:.3}", sg / sc);
     assert!(n > 20 && (sg / sc - 1.0).abs() < 0.05 && rms < 0.15, "n {n} ratio {} rms {rms}", sg / sc);
 }
+
+/// `auto+ltc` on the GPU against its CPU twin (shading::auto_ltc::luminance_scene) per pixel: its E is
+/// `auto`'s (the same passes, identical), its specular term within 0.1 % of the pixel's luminance but for
+/// ≤ 1 % of the pixels (measured: none; worst 2.2e-4) (a luminaire's tier may flip between f32 and f64 at a budget's edge), and both
+/// tiers are used.
+#[test]
+fn auto_ltc_matches_cpu_per_pixel() {
+    let s = glossy_scene_with(r#"{"photometry":"a","position":[2.1,1.4,0.95],"nadir":[0,0,-1],"c0":[1,0,0],"dimming":0.3},"#);
+    let mut r = renderer();
+    r.resize(80, 60).unwrap();
+    r.set_scene(&s).unwrap();
+    r.set_method(Method::Auto { tol_permille: 10 });
+    r.accumulate(1).unwrap();
+    let e_auto = pollster::block_on(r.read_illuminance()).unwrap();
+    r.set_method(Method::AutoLtc { tol_permille: 10 });
+    r.accumulate(1).unwrap();
+    let e = pollster::block_on(r.read_illuminance()).unwrap();
+    let sp = pollster::block_on(r.read_specular()).unwrap();
+    let (gp, gn) = pollster::block_on(r.read_gbuffer()).unwrap();
+    assert_eq!(e, e_auto, "auto+ltc's E is auto's");
+    let mats = s.triangle_materials();
+    let eye = s.camera.position;
+    let lums: Vec<_> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+    let (mut n, mut off, mut pts, mut full, mut glossy) = (0, 0, 0, 0, 0);
+    let mut worst: f64 = 0.0;
+    for i in 0..e.len() {
+        assert!(sp[i].is_finite() && sp[i] >= 0.0, "pixel {i}: spec {}", sp[i]);
+        if gp[i][3] < 0.0 {
+            continue;
+        }
+        let m = mats[gn[i][3] as usize];
+        let (p, nn) = (d3(gp[i]), d3(gn[i]));
+        let (l, st) = shading::auto_ltc::luminance_scene(&lums, p, nn, eye, &m, shading::ltc::LtcTable::builtin(), 0.01);
+        if !(l > 0.0) {
+            continue;
+        }
+        n += 1;
+        pts += st.point;
+        full += st.full;
+        if st.specular > 0.01 * l {
+            glossy += 1;
+        }
+        let d = (sp[i] as f64 - st.specular).abs() / l;
+        worst = worst.max(d);
+        if d > 1e-3 {
+            off += 1;
+        }
+    }
+    eprintln!("auto+ltc GPU vs CPU: {n} pixels ({glossy} with a specular share > 1 %), {off} off by > 0.1 % of L, worst {worst:.2e}; CPU tiers {pts} point, {full} full");
+    assert!(n > 1000 && glossy > 300, "{n} pixels, {glossy} glossy");
+    assert!(pts > 500 && full > 500, "both tiers: {pts} point, {full} full");
+    assert!(off * 100 <= n && worst < 0.05, "{off} of {n} pixels off by > 0.1 %, worst {worst}");
+}

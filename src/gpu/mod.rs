@@ -162,6 +162,10 @@ pub struct Renderer {
     /// lists (header + 3 × `auto_cap` items of 16 bytes) and the indirect dispatch sizes.
     auto_bgl: wgpu::BindGroupLayout,
     auto_layout: wgpu::PipelineLayout,
+    /// `auto+ltc`'s classify and full-tier passes: bindings 0–7 as auto's, then spec_accum 9, the LTC
+    /// table 10, the triangles' materials 11 (shaders::compose_auto_ltc); its args pass uses auto's.
+    auto_ltc_bgl: wgpu::BindGroupLayout,
+    auto_ltc_layout: wgpu::PipelineLayout,
     auto_work: wgpu::Buffer,
     auto_args: wgpu::Buffer,
     /// Bound at 8 in the list passes, which read `auto_args` as their indirect sizes (a buffer may
@@ -250,6 +254,12 @@ impl Renderer {
         auto_entries.extend([storage_entry(7, cs, false), storage_entry(8, cs, false)]);
         let auto_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("auto"), entries: &auto_entries });
         let auto_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("auto"), bind_group_layouts: &[Some(&auto_bgl)], immediate_size: 0 });
+        // (binding 8, the indirect sizes, only in its args pass, which runs on auto's layout: WebGPU
+        // allows 8 storage buffers a stage)
+        let mut auto_ltc_entries = illum_entries.to_vec();
+        auto_ltc_entries.extend([storage_entry(7, cs, false), storage_entry(9, cs, false), storage_entry(10, cs, true), storage_entry(11, cs, true)]);
+        let auto_ltc_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("auto+ltc"), entries: &auto_ltc_entries });
+        let auto_ltc_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("auto+ltc"), bind_group_layouts: &[Some(&auto_ltc_bgl)], immediate_size: 0 });
         let auto_work = Self::make_auto_work(&device, 1);
         let auto_args = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("auto indirect sizes"),
@@ -336,6 +346,8 @@ impl Renderer {
             gloss_layout,
             auto_bgl,
             auto_layout,
+            auto_ltc_bgl,
+            auto_ltc_layout,
             auto_work,
             auto_args,
             auto_args_spare,
@@ -553,7 +565,7 @@ impl Renderer {
         self.lum_data = data;
         self.lum_src = only;
         self.auto_filled = false;
-        if matches!(self.method, Method::Auto { .. }) {
+        if self.method.auto_tolerance().is_some() {
             self.fill_auto();
         }
         self.profile_view = view;
@@ -583,7 +595,7 @@ impl Renderer {
             self.method = m;
             self.frames = 0;
         }
-        if matches!(m, Method::Auto { .. }) && !self.auto_filled {
+        if m.auto_tolerance().is_some() && !self.auto_filled {
             self.fill_auto();
         }
     }
@@ -679,8 +691,31 @@ impl Renderer {
         if m.is_specular() && !self.ltc_loaded {
             return Err(format!("{key}: the LTC table is not loaded (public/ltc/ggx.bin)"));
         }
+        if let Method::AutoLtc { tol_permille } = m {
+            // its E: auto's own pipelines; its specular passes under key (classify) and "key/entry"
+            self.pipeline(Method::Auto { tol_permille })?;
+            if !self.pipelines.contains_key(&key) {
+                let src = shaders::compose_auto_ltc(tol_permille as f32 * 1e-3);
+                let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
+                for entry in ["auto_ltc_args", "auto_ltc_full", "auto_ltc_classify"] {
+                    let label = format!("{key}/{entry}");
+                    let p = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                        label: Some(&label),
+                        layout: Some(if entry == "auto_ltc_args" { &self.auto_layout } else { &self.auto_ltc_layout }),
+                        module: &module,
+                        entry_point: Some(entry),
+                        compilation_options: Default::default(),
+                        cache: None,
+                    });
+                    self.pipelines.insert(if entry == "auto_ltc_classify" { key.clone() } else { label }, p);
+                }
+            }
+        }
         if !self.pipelines.contains_key(&key) && m.is_specular() {
-            let (src, entry) = if m == Method::CubatureLtc { (shaders::compose_gloss(), "gloss_main") } else { (shaders::compose_spec_reference(), "spec_ref_main") };
+            let (src, entry) = match m {
+                Method::CubatureLtc => (shaders::compose_gloss(), "gloss_main"),
+                _ => (shaders::compose_spec_reference(), "spec_ref_main"),
+            };
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
             let p = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                 label: Some(&key),
@@ -786,6 +821,94 @@ impl Renderer {
     }
 
     fn accumulate_into(&mut self, m: Method, reference: bool, done: u32, frames: u32) -> Result<u32, String> {
+        if let Method::AutoLtc { tol_permille } = m {
+            return self.accumulate_auto_ltc(m, Method::Auto { tol_permille }, done);
+        }
+        self.accumulate_timed(m, reference, done, frames, true)
+    }
+
+    /// `auto+ltc` (deterministic): `auto`'s passes into the accumulator, then per band and group of ≤ 32
+    /// luminaires its specular passes (shaders/auto_ltc.wgsl, its execution note) into `spec_accum`:
+    /// clear the list, classify, indirect size, the full tier over the list. The pass timer's end is in
+    /// the last band's last full-tier pass.
+    fn accumulate_auto_ltc(&mut self, m: Method, diffuse: Method, done: u32) -> Result<u32, String> {
+        if done > 0 {
+            return Ok(done);
+        }
+        self.pipeline(m)?;
+        self.accumulate_timed(diffuse, false, 0, 1, false)?;
+        let band = (self.band_pixels / self.width.max(1)).max(8).div_ceil(8) * 8;
+        let cap = band * self.width;
+        if self.auto_cap < cap {
+            self.auto_work = Self::make_auto_work(&self.device, cap);
+            self.auto_cap = cap;
+        }
+        let common = [
+            wgpu::BindGroupEntry { binding: 0, resource: self.frame_buf.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: self.lum_buf.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&self.profile_view) },
+            wgpu::BindGroupEntry { binding: 3, resource: self.gpos.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 4, resource: self.gnrm.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 5, resource: self.accum.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 6, resource: wgpu::BindingResource::TextureView(&self.axes_view) },
+            wgpu::BindGroupEntry { binding: 7, resource: self.auto_work.as_entire_binding() },
+        ];
+        let mut e = common.to_vec();
+        e.extend([
+            wgpu::BindGroupEntry { binding: 9, resource: self.spec_accum.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 10, resource: self.ltc_buf.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 11, resource: self.tri_buf.as_entire_binding() },
+        ]);
+        let bg = self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("auto+ltc"), layout: &self.auto_ltc_bgl, entries: &e });
+        let mut e = common.to_vec();
+        e.push(wgpu::BindGroupEntry { binding: 8, resource: self.auto_args.as_entire_binding() });
+        let bg_args = self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("auto+ltc indirect size"), layout: &self.auto_bgl, entries: &e });
+        let key = m.label();
+        let chunks: Vec<(u32, u32)> = (0..self.n_lums.div_ceil(32).max(1)).map(|g| (32 * g, (32 * g + 32).min(self.n_lums))).collect();
+        let mut y0 = 0;
+        while y0 < self.height {
+            let rows = band.min(self.height - y0);
+            for (ci, &(l0, l1)) in chunks.iter().enumerate() {
+                let mut fu = self.frame_uniform(0, 1);
+                fu.params[3] = y0;
+                fu.lrange = [l0, l1, 0, 0];
+                self.queue.write_buffer(&self.frame_buf, 0, bytemuck::bytes_of(&fu));
+                let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("auto+ltc specular") });
+                enc.clear_buffer(&self.auto_work, 0, Some(16));
+                {
+                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto+ltc classify"), timestamp_writes: None });
+                    pass.set_pipeline(&self.pipelines[&key]);
+                    pass.set_bind_group(0, &bg, &[]);
+                    pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
+                }
+                {
+                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto+ltc indirect size"), timestamp_writes: None });
+                    pass.set_pipeline(&self.pipelines[&format!("{key}/auto_ltc_args")]);
+                    pass.set_bind_group(0, &bg_args, &[]);
+                    pass.dispatch_workgroups(1, 1, 1);
+                }
+                {
+                    let last = y0 + rows >= self.height && ci + 1 == chunks.len();
+                    let tw = self.pass_timer.as_ref().filter(|_| last).map(|q| wgpu::ComputePassTimestampWrites {
+                        query_set: q,
+                        beginning_of_pass_write_index: None,
+                        end_of_pass_write_index: Some(1),
+                    });
+                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto+ltc full tier"), timestamp_writes: tw });
+                    pass.set_pipeline(&self.pipelines[&format!("{key}/auto_ltc_full")]);
+                    pass.set_bind_group(0, &bg, &[]);
+                    pass.dispatch_workgroups_indirect(&self.auto_args, 0);
+                }
+                self.queue.submit([enc.finish()]);
+            }
+            y0 += rows;
+        }
+        Ok(1)
+    }
+
+    /// [`Renderer::accumulate_into`] for every method but `auto+ltc`; `timer_end`: whether the last
+    /// pass writes the pass timer's end (`auto+ltc`'s specular pass writes it after `auto`'s).
+    fn accumulate_timed(&mut self, m: Method, reference: bool, done: u32, frames: u32, timer_end: bool) -> Result<u32, String> {
         let progressive = shaders::is_progressive(m);
         if !progressive && done > 0 {
             return Ok(done);
@@ -865,7 +988,7 @@ impl Renderer {
                     fu.lrange = [l0, l1, 0, 0];
                     self.queue.write_buffer(&self.frame_buf, 0, bytemuck::bytes_of(&fu));
                     let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("illum") });
-                    let (first, last) = (y0 == 0 && ci == 0, y0 + rows >= self.height && ci + 1 == chunks.len());
+                    let (first, last) = (y0 == 0 && ci == 0, timer_end && y0 + rows >= self.height && ci + 1 == chunks.len());
                     if matches!(m, Method::Auto { .. }) {
                         self.encode_auto(&m.label(), &mut enc, &bg, bg_lists.as_ref().unwrap_or(&bg), rows, first, last);
                         self.queue.submit([enc.finish()]);

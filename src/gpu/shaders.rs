@@ -30,6 +30,9 @@ pub const LTC: &str = include_str!("../../shaders/ltc.wgsl");
 pub const CUBATURE_LTC: &str = include_str!("../../shaders/cubature_ltc.wgsl");
 pub const CUBATURE_ADAPTIVE: &str = include_str!("../../shaders/cubature_adaptive.wgsl");
 pub const AUTO: &str = include_str!("../../shaders/auto.wgsl");
+/// `auto+ltc`'s specular pass (issues 6 and 7), after the cubature+ltc composition and auto's maths.
+pub const AUTO_LTC: &str = include_str!("../../shaders/auto_ltc.wgsl");
+
 
 /// The method's WGSL file name and source (same name as its CPU file in `src/shading/`), and the
 /// variant constant the file reads (cubature: 0 = eq. 9, 1 = eq. 10, 2 = dot-out; cubature-adaptive:
@@ -47,7 +50,7 @@ pub fn method_source(m: Method) -> Option<(&'static str, &'static str, u32)> {
         Method::Mc { .. } => ("mc.wgsl", MC, 0),
         Method::Reference => ("reference.wgsl", REFERENCE, 0),
         // Glossy (issue 7): their own pipelines (compose_gloss, compose_spec_reference), not illum_main.
-        Method::CubatureLtc | Method::SpecularReference => return None,
+        Method::CubatureLtc | Method::SpecularReference | Method::AutoLtc { .. } => return None,
         Method::CubatureAdaptive { levels } => ("cubature_adaptive.wgsl", CUBATURE_ADAPTIVE, levels),
         Method::Auto { .. } => ("auto.wgsl", AUTO, 1),
     })
@@ -78,9 +81,28 @@ fn gloss_material(tri_w: f32) -> vec2f {
 pub fn compose_gloss() -> String {
     let adaptive = CUBATURE_ADAPTIVE.replace("fn method_illuminance(", "fn adaptive_illuminance(").replace("METHOD_VARIANT", "GLOSS_ADAPTIVE_LEVELS");
     format!(
-        "{TYPES}\n{}\n{GLOSS_BINDINGS}\nconst GLOSS_ADAPTIVE_LEVELS: u32 = {}u;\n{adaptive}\n{LTC}\n{CUBATURE_LTC}",
+        "{TYPES}\n{}\n{GLOSS_BINDINGS}\nconst GLOSS_ADAPTIVE_LEVELS: u32 = {}u;\n{adaptive}\n{LTC}\n{CUBATURE_LTC}\n{}",
         common(false),
-        crate::shading::cubature_adaptive::DEFAULT_LEVELS
+        crate::shading::cubature_adaptive::DEFAULT_LEVELS,
+        "// cubature_ltc_spec's lazy E: cubature-adaptive's of the query\nfn ltc_lazy_e(li: u32, qy: Query) -> f32 {\n    return ca_query_illuminance(li, qy);\n}\n"
+    )
+}
+
+/// The composed WGSL of `auto+ltc`'s specular passes (entry points `auto_ltc_classify`,
+/// `auto_ltc_args`, `auto_ltc_full`; bindings 0–8 as `auto`'s, then spec_accum 9, ltc_table 10,
+/// gloss_tris 11): `auto`'s composition with the tolerance `tol`, the glossy bindings moved, ltc.wgsl and
+/// cubature_ltc.wgsl, then auto_ltc.wgsl (which gives cubature_ltc_spec its lazy E, auto's). Its E
+/// comes from `auto`'s own pipelines ([`compose`]).
+pub fn compose_auto_ltc(tol: f32) -> String {
+    let bindings = GLOSS_BINDINGS
+        .replace("@group(0) @binding(7) var<storage, read> ltc_table", "@group(0) @binding(10) var<storage, read> ltc_table")
+        .replace("@group(0) @binding(8) var<storage, read> gloss_tris", "@group(0) @binding(11) var<storage, read> gloss_tris");
+    let ren = |src: &str, to: &str| src.replace("fn method_illuminance(", &format!("fn {to}("));
+    format!(
+        "{TYPES}\n{}\n{bindings}\nconst AUTO_TOL: f32 = {tol:?};\n{}\n{}\n{LTC}\n{CUBATURE_LTC}\n{AUTO}\n{AUTO_LTC}",
+        common(false),
+        ren(POINT, "point_illuminance"),
+        ren(CUBATURE_ADAPTIVE, "adaptive_illuminance").replace("METHOD_VARIANT", "auto_levels")
     )
 }
 
@@ -129,6 +151,7 @@ pub fn all_modules() -> Vec<(String, String)> {
     let mut v = vec![("gbuffer.wgsl".to_string(), gbuffer()), ("display.wgsl".to_string(), display())];
     v.push(("cubature+ltc (cubature_ltc.wgsl)".to_string(), compose_gloss()));
     v.push(("specular-reference (specular_reference.wgsl)".to_string(), compose_spec_reference()));
+    v.push(("auto+ltc (auto_ltc.wgsl)".to_string(), compose_auto_ltc(0.01)));
     for m in Method::all() {
         if let Ok(s) = compose(m) {
             v.push((format!("{} ({})", m.name(), method_source(m).map(|x| x.0).unwrap_or("")), s));

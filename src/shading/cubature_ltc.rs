@@ -206,6 +206,12 @@ pub fn lobe_hits(q: &Query, v: DVec3, mat: &Material, table: &LtcTable) -> u32 {
 /// The specular luminance (cd/m²) towards `v` (from the point to the eye) with the cubature's mean
 /// luminance `lbar` given, by `variant`.
 pub fn specular_with(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, lbar: f64, variant: Variant) -> f64 {
+    specular_lazy(q, v, mat, table, variant, || lbar)
+}
+
+/// [`specular_with`] with the mean luminance computed by `lbar` only where the estimate needs it (the
+/// fallback; `auto+ltc` saves the diffuse cubature elsewhere). The same value.
+pub fn specular_lazy(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, variant: Variant, lbar: impl FnOnce() -> f64) -> f64 {
     if !(mat.specular > 0.0) {
         return 0.0;
     }
@@ -225,12 +231,12 @@ pub fn specular_with(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, lbar
     let l = match rp {
         Some((w, _)) if variant.lobe_samples && variant.lobe_blend => {
             let u = fallback_blend(q, &minv, t1, t2, w, ff);
-            u * lbar + (1.0 - u) * luminance_towards(q, w)
+            u * lbar() + (1.0 - u) * luminance_towards(q, w)
         }
         // with lobe samples (none met the polygon: it catches the lobe's tail only) x_rp also where
         // the lobe direction does not reach the light plane
         Some((w, reached)) if variant.luminance_at_rp && (reached || variant.lobe_samples) => luminance_towards(q, w),
-        _ => lbar,
+        _ => lbar(),
     };
     let mag = match rp {
         Some((w, _)) if variant.fresnel_at_rp => {

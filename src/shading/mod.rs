@@ -32,6 +32,7 @@
 //! ~ε/r, and clamping it up would cut the luminance, and E, by the same factor.
 
 pub mod auto;
+pub mod auto_ltc;
 pub mod closest;
 pub mod ggx;
 pub mod ltc;
@@ -82,6 +83,9 @@ pub enum Method {
     /// Per luminaire and point the cheapest method within the tolerance, `tol_permille` ‰ of the
     /// pixel's illuminance (issue 6, [`auto`]; `auto` = 1 %, `auto:T` = T %).
     Auto { tol_permille: u32 },
+    /// Glossy: `auto`'s illuminance and, per luminaire, the specular term of `cubature+ltc` or, where
+    /// it holds, of a point light through the LTC (issues 6 and 7, [`auto_ltc`]; `auto+ltc:T` = T %).
+    AutoLtc { tol_permille: u32 },
 }
 
 /// Default number of samples of `mc`.
@@ -108,14 +112,18 @@ impl Method {
             "specular-reference" => Method::SpecularReference,
             "cubature-adaptive" => Method::CubatureAdaptive { levels: cubature_adaptive::DEFAULT_LEVELS },
             "auto" => Method::Auto { tol_permille: auto::DEFAULT_PERMILLE },
+            "auto+ltc" => Method::AutoLtc { tol_permille: auto::DEFAULT_PERMILLE },
             other => {
-                if let Some(t) = other.strip_prefix("auto:") {
-                    let pct: f64 = t.parse().map_err(|_| format!("method '{other}': the tolerance '{t}' is not a number (percent)"))?;
-                    let pm = (pct * 10.0).round();
-                    if !(pm >= 1.0 && pm <= auto::MAX_PERMILLE as f64) {
-                        return Err(format!("method '{other}': the tolerance must be 0.1 to {} (percent)", auto::MAX_PERMILLE / 10));
+                for (prefix, glossy) in [("auto:", false), ("auto+ltc:", true)] {
+                    if let Some(t) = other.strip_prefix(prefix) {
+                        let pct: f64 = t.parse().map_err(|_| format!("method '{other}': the tolerance '{t}' is not a number (percent)"))?;
+                        let pm = (pct * 10.0).round();
+                        if !(pm >= 1.0 && pm <= auto::MAX_PERMILLE as f64) {
+                            return Err(format!("method '{other}': the tolerance must be 0.1 to {} (percent)", auto::MAX_PERMILLE / 10));
+                        }
+                        let tol_permille = pm as u32;
+                        return Ok(if glossy { Method::AutoLtc { tol_permille } } else { Method::Auto { tol_permille } });
                     }
-                    return Ok(Method::Auto { tol_permille: pm as u32 });
                 }
                 if let Some(n) = other.strip_prefix("cubature-adaptive:") {
                     // (digits past u32's range are a count out of range, not "not a whole number")
@@ -132,7 +140,7 @@ impl Method {
                     Method::Mc { samples: s as u32 }
                 } else {
                     return Err(format!(
-                        "unknown method '{other}' (known: point, structured, mrp, closest, cubature-eq9, cubature, cubature-dotout, mc, mc:N, reference, lambert, cubature-adaptive, cubature-adaptive:N, auto, auto:T, cubature+ltc, specular-reference)"
+                        "unknown method '{other}' (known: point, structured, mrp, closest, cubature-eq9, cubature, cubature-dotout, mc, mc:N, reference, lambert, cubature-adaptive, cubature-adaptive:N, auto, auto:T, cubature+ltc, auto+ltc, auto+ltc:T, specular-reference)"
                     ));
                 }
             }
@@ -156,6 +164,7 @@ impl Method {
             Method::SpecularReference => "specular-reference",
             Method::CubatureAdaptive { .. } => "cubature-adaptive",
             Method::Auto { .. } => "auto",
+            Method::AutoLtc { .. } => "auto+ltc",
         }
         .to_string()
     }
@@ -166,13 +175,22 @@ impl Method {
             Method::Mc { samples } if *samples != MC_DEFAULT_SAMPLES => format!("mc:{samples}"),
             Method::CubatureAdaptive { levels } if *levels != cubature_adaptive::DEFAULT_LEVELS => format!("cubature-adaptive:{levels}"),
             Method::Auto { tol_permille } if *tol_permille != auto::DEFAULT_PERMILLE => format!("auto:{}", *tol_permille as f64 / 10.0),
+            Method::AutoLtc { tol_permille } if *tol_permille != auto::DEFAULT_PERMILLE => format!("auto+ltc:{}", *tol_permille as f64 / 10.0),
             m => m.name(),
         }
     }
 
     /// Whether the method models a glossy surface (its luminance has a specular term).
     pub fn is_specular(&self) -> bool {
-        matches!(self, Method::CubatureLtc | Method::SpecularReference)
+        matches!(self, Method::CubatureLtc | Method::SpecularReference | Method::AutoLtc { .. })
+    }
+
+    /// The tolerance of `auto` and `auto+ltc` (relative), None for the others.
+    pub fn auto_tolerance(&self) -> Option<f64> {
+        match self {
+            Method::Auto { tol_permille } | Method::AutoLtc { tol_permille } => Some(*tol_permille as f64 * 1e-3),
+            _ => None,
+        }
     }
 
     /// The glossy methods of issue 7, answered in `luminance_cd_m2` whenever an eye is given.
@@ -325,7 +343,7 @@ fn eval(method: Method, q: &Query) -> f64 {
         Method::CubatureLtc => cubature_ltc::mean_luminance(q).1,
         Method::SpecularReference => reference::eval(q),
         Method::CubatureAdaptive { levels } => cubature_adaptive::eval(q, levels),
-        Method::Auto { tol_permille } => auto::eval_tol(q, tol_permille as f64 * 1e-3),
+        Method::Auto { tol_permille } | Method::AutoLtc { tol_permille } => auto::eval_tol(q, tol_permille as f64 * 1e-3),
     }
 }
 
@@ -357,6 +375,7 @@ pub fn luminance_many(methods: &[Method], lum: &Luminaire, point: DVec3, normal:
                     rho * sanitize(e) / std::f64::consts::PI
                         + cubature_ltc::specular_with(&q, v, material, ltc::LtcTable::builtin(), lbar, cubature_ltc::DEFAULT)
                 }
+                Method::AutoLtc { tol_permille } => auto_ltc::luminance_scene(&[(lum, 1.0)], point, normal, eye, material, ltc::LtcTable::builtin(), *tol_permille as f64 * 1e-3).0,
                 Method::SpecularReference => {
                     rho * sanitize(reference::eval(&q)) / std::f64::consts::PI
                         + specular_reference::specular(&q, v, material, specular_reference::STRATA)
@@ -404,5 +423,10 @@ mod tests {
             assert_eq!(Method::parse(&m.name()).unwrap(), m);
             assert!(m.is_specular() && !Method::all().contains(&m));
         }
+        assert_eq!(Method::parse("auto+ltc").unwrap(), Method::AutoLtc { tol_permille: 10 });
+        assert_eq!(Method::parse("auto+ltc:5").unwrap().label(), "auto+ltc:5");
+        assert_eq!(Method::parse("auto+ltc:1").unwrap().label(), "auto+ltc");
+        assert!(Method::parse("auto+ltc").unwrap().is_specular());
+        assert!(Method::parse("auto+ltc:0").unwrap_err().contains("tolerance"));
     }
 }
