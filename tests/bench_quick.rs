@@ -50,10 +50,12 @@ fn quick_bench_outputs_are_complete_and_finite() {
     for l in &lums {
         for (case, m) in [
             ("near-field-glossy", "cubature+ltc"),
+            ("near-field-glossy", "auto+ltc"),
             ("near-field-glossy", "cubature"),
             ("near-field-glossy", "cubature-adaptive"),
             ("near-field-glossy", "specular-reference"),
             ("near-field-specular", "cubature+ltc"),
+            ("near-field-specular", "auto+ltc"),
             ("near-field-specular", "specular-reference"),
         ] {
             let r = find(case, m, Some(l)).unwrap_or_else(|| panic!("no {m} row in {case} for {l}"));
@@ -64,7 +66,7 @@ fn quick_bench_outputs_are_complete_and_finite() {
         let (a, b) = (find("near-field-glossy", "cubature+ltc", Some(l)).unwrap(), find("near-field-glossy", "cubature", Some(l)).unwrap());
         assert!(a["nrmse"].as_f64().unwrap() < b["nrmse"].as_f64().unwrap(), "cubature+ltc not better than diffuse-only cubature:\n{a}\n{b}");
     }
-    for m in ["point", "cubature", "cubature+ltc", "specular-reference"] {
+    for m in ["point", "cubature", "cubature+ltc", "auto+ltc", "specular-reference"] {
         let r = find("office-glossy", m, None).unwrap_or_else(|| panic!("no {m} row in office-glossy"));
         assert_eq!(r["device"], "gpu", "{r}");
         assert!(r["points"].as_u64().unwrap() > 0, "no lit pixels: {r}");
@@ -85,6 +87,7 @@ fn quick_bench_outputs_are_complete_and_finite() {
     let md = std::fs::read_to_string(out.join("benchmarks.md")).unwrap();
     assert!(md.contains("polylight bench --quick") && md.contains("llvmpipe") || md.contains("GPU adapter: **"), "report without provenance");
     assert!(md.contains("Time ratio `cubature+ltc` / `point`") && md.contains("× in office-glossy at 64×36 (× cubature: "), "report without the glossy time ratio");
+    assert!(md.contains("`auto+ltc` (") && md.contains("× in office-glossy at 64×36 (× cubature+ltc: "), "report without auto+ltc's time ratio");
     let sw: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("sweeps.json")).unwrap()).unwrap();
     for c in sw["distance"].as_array().unwrap().iter().chain(sw["angle"].as_array().unwrap()) {
         assert!(c["rel"].as_array().unwrap().iter().all(|v| v.as_f64().is_some_and(|x| x.is_finite())), "{c}");

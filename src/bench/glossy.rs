@@ -95,6 +95,9 @@ pub struct Out {
     /// `cubature+ltc`: L, and its specular term alone (albedo 0).
     pub ltc_total: Vec<f64>,
     pub ltc_spec: Vec<f64>,
+    /// `auto+ltc`: L, and its specular term alone (albedo 0).
+    pub alt_total: Vec<f64>,
+    pub alt_spec: Vec<f64>,
     /// `cubature`: ρE/π.
     pub cub_total: Vec<f64>,
     /// `cubature-adaptive`: ρE/π (the diffuse term `cubature+ltc` now uses, without its specular).
@@ -102,6 +105,8 @@ pub struct Out {
     pub t_ref: f64,
     pub t_ltc: f64,
     pub t_ltc_spec: f64,
+    pub t_alt: f64,
+    pub t_alt_spec: f64,
     pub t_cub: f64,
     pub t_ada: f64,
 }
@@ -142,10 +147,16 @@ pub fn evaluate(lum: &Luminaire, items: &[Item], strata: usize, min_s: f64) -> O
         let m = Material { albedo: 0.0, ..it.material() };
         shading::luminance(Method::CubatureLtc, lum, it.p, it.n, it.eye, &m)
     });
+    let alt = Method::AutoLtc { tol_permille: crate::shading::auto::DEFAULT_PERMILLE };
+    let (alt_total, t_alt) = timed(items, min_s, &|it| shading::luminance(alt, lum, it.p, it.n, it.eye, &it.material()));
+    let (alt_spec, t_alt_spec) = timed(items, min_s, &|it| {
+        let m = Material { albedo: 0.0, ..it.material() };
+        shading::luminance(alt, lum, it.p, it.n, it.eye, &m)
+    });
     let (cub_total, t_cub) = timed(items, min_s, &|it| shading::luminance(Method::Cubature, lum, it.p, it.n, it.eye, &it.material()));
     let ada = Method::CubatureAdaptive { levels: crate::shading::cubature_adaptive::DEFAULT_LEVELS };
     let (ada_total, t_ada) = timed(items, min_s, &|it| shading::luminance(ada, lum, it.p, it.n, it.eye, &it.material()));
-    Out { ref_total: refs.iter().map(|r| r.0).collect(), ref_spec: refs.iter().map(|r| r.1).collect(), ltc_total, ltc_spec, cub_total, ada_total, t_ref, t_ltc, t_ltc_spec, t_cub, t_ada }
+    Out { ref_total: refs.iter().map(|r| r.0).collect(), ref_spec: refs.iter().map(|r| r.1).collect(), ltc_total, ltc_spec, alt_total, alt_spec, cub_total, ada_total, t_ref, t_ltc, t_ltc_spec, t_alt, t_alt_spec, t_cub, t_ada }
 }
 
 /// The errors of one roughness and view: (roughness index, view index, `cubature+ltc` specular term,

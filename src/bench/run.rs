@@ -452,9 +452,9 @@ fn frame_luminance(r: &Renderer, gp: &[[f32; 4]]) -> Result<Vec<f64>, String> {
     Ok(gp.iter().zip(e.iter().zip(&s)).map(|(g, (e, s))| if g[3] >= 0.0 { g[3] as f64 * *e as f64 / std::f64::consts::PI + *s as f64 } else { 0.0 }).collect())
 }
 
-/// The methods of the glossy rooms: `point` (the time base), `cubature` (diffuse only, for contrast)
-/// and `cubature+ltc`; `specular-reference` is what they are measured against.
-pub const GLOSSY_GPU_METHODS: [Method; 3] = [Method::Point, Method::Cubature, Method::CubatureLtc];
+/// The methods of the glossy rooms: `point` (the time base), `cubature` (diffuse only, for contrast),
+/// `cubature+ltc` and `auto+ltc`; `specular-reference` is what they are measured against.
+pub const GLOSSY_GPU_METHODS: [Method; 4] = [Method::Point, Method::Cubature, Method::CubatureLtc, Method::AutoLtc { tol_permille: crate::shading::auto::DEFAULT_PERMILLE }];
 
 /// The glossy rooms (issue 7, item 7). Accuracy at the first size: per pixel luminance towards the
 /// camera (`frame_luminance`) of each method against `specular-reference` accumulated on the GPU —
@@ -637,7 +637,7 @@ fn near_field_glossy(cx: &mut Ctx, name: &str, lum: &Luminaire, quick: bool, min
     let strata = if quick { 16 } else { shading::specular_reference::STRATA };
     let o = glossy::evaluate(lum, &items, strata, min_s);
     let ni = items.len();
-    let bad = [&o.ltc_total, &o.ltc_spec, &o.cub_total, &o.ada_total, &o.ref_total].iter().map(|v| v.iter().filter(|x| !(x.is_finite() && **x >= 0.0)).count()).sum::<usize>();
+    let bad = [&o.ltc_total, &o.ltc_spec, &o.alt_total, &o.alt_spec, &o.cub_total, &o.ada_total, &o.ref_total].iter().map(|v| v.iter().filter(|x| !(x.is_finite() && **x >= 0.0)).count()).sum::<usize>();
     if bad > 0 {
         cx.notes.push(format!("near-field-glossy {name}: {bad} non-finite or negative luminances"));
     }
@@ -645,12 +645,15 @@ fn near_field_glossy(cx: &mut Ctx, name: &str, lum: &Luminaire, quick: bool, min
     let wh = (ni as u32, 1);
     let c = "near-field-glossy";
     cx.row(&Method::CubatureLtc, name, c, wh, o.t_ltc * 1e3, "wall", eps(o.t_ltc), sets::errors(&o.ltc_total, &o.ref_total), "cpu", 0.0);
+    let alt = Method::AutoLtc { tol_permille: shading::auto::DEFAULT_PERMILLE };
+    cx.row(&alt, name, c, wh, o.t_alt * 1e3, "wall", eps(o.t_alt), sets::errors(&o.alt_total, &o.ref_total), "cpu", 0.0);
     cx.row(&Method::Cubature, name, c, wh, o.t_cub * 1e3, "wall", eps(o.t_cub), sets::errors(&o.cub_total, &o.ref_total), "cpu", 0.0);
     let ada = Method::CubatureAdaptive { levels: shading::cubature_adaptive::DEFAULT_LEVELS };
     cx.row(&ada, name, c, wh, o.t_ada * 1e3, "wall", eps(o.t_ada), sets::errors(&o.ada_total, &o.ref_total), "cpu", 0.0);
     cx.row(&Method::SpecularReference, name, c, wh, o.t_ref * 1e3, "wall", eps(o.t_ref), sets::errors(&o.ref_total, &o.ref_total), "cpu", 0.0);
     let c = "near-field-specular";
     cx.row(&Method::CubatureLtc, name, c, wh, o.t_ltc_spec * 1e3, "wall", eps(o.t_ltc_spec), sets::errors(&o.ltc_spec, &o.ref_spec), "cpu", 0.0);
+    cx.row(&alt, name, c, wh, o.t_alt_spec * 1e3, "wall", eps(o.t_alt_spec), sets::errors(&o.alt_spec, &o.ref_spec), "cpu", 0.0);
     cx.row(&Method::SpecularReference, name, c, wh, o.t_ref * 1e3, "wall", eps(o.t_ref), sets::errors(&o.ref_spec, &o.ref_spec), "cpu", 0.0);
     cx.glossy_nf.push((name.to_string(), glossy::breakdown(&items, &o)));
 }
@@ -818,9 +821,9 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
         .rows
         .iter()
         .filter(|r| r.device == "cpu" && r.method != "specular-reference" && r.case == "near-field-glossy")
-        .map(|r| (if r.method == "cubature+ltc" { 0 } else if r.method == "cubature" { 1 } else { 2 }, 1e6 / r.evals_per_s, r.nrmse))
+        .map(|r| (if r.method == "cubature+ltc" { 0 } else if r.method == "cubature" { 1 } else if r.method == "auto+ltc" { 3 } else { 2 }, 1e6 / r.evals_per_s, r.nrmse))
         .collect();
-    let gl_cpu_labels: Vec<String> = ["cubature+ltc", "cubature (rhoE/pi)", "cubature-adaptive (rhoE/pi)"].iter().map(|s| s.to_string()).collect();
+    let gl_cpu_labels: Vec<String> = ["cubature+ltc", "cubature (rhoE/pi)", "cubature-adaptive (rhoE/pi)", "auto+ltc"].iter().map(|s| s.to_string()).collect();
     write_png(
         charts::error_vs_time("GLOSSY LUMINANCE, CPU, NEAR-FIELD-GLOSSY", "MICROSECONDS PER LUMINANCE EVALUATION (ONE LUMINAIRE)", "NRMSE VS SPECULAR-REFERENCE", &gl_cpu_labels, &gl_cpu),
         &o.out.join("error_vs_time_glossy_cpu.png"),
@@ -867,13 +870,14 @@ fn glossy_report(cx: &Ctx) -> String {
     } else {
         s += "GPU time per frame of the shading pass and the error of the luminance towards the camera over the lit pixels against the GPU `specular-reference` (same adapter, same frames); the last two columns: the same GPU values at the sampled pixels against the CPU `specular-reference` there:\n\n| room | size | method | ms | × point | NRMSE | mean rel | max rel | NRMSE vs CPU ref | max rel vs CPU ref |\n|---|---|---|---|---|---|---|---|---|---|\n";
         let mut ratios = Vec::new();
+        let mut auto_ratios = Vec::new();
         for room in &rooms {
             let mut sizes: Vec<(u32, u32)> = rows.iter().filter(|r| r.case == *room).map(|r| (r.width, r.height)).collect();
             sizes.dedup();
             for (w, h) in sizes {
                 let f = |m: &str| rows.iter().find(|r| r.case == *room && r.method == m && r.width == w && r.height == h);
                 let Some(p) = f("point") else { continue };
-                for m in ["point", "cubature", "cubature+ltc", "specular-reference"] {
+                for m in ["point", "cubature", "cubature+ltc", "auto+ltc", "specular-reference"] {
                     if let Some(r) = f(m) {
                         let note = if m == "specular-reference" { " (its noise)" } else { "" };
                         let chk = cx.glossy_gpu.iter().find(|c| c.room == *room);
@@ -886,19 +890,33 @@ fn glossy_report(cx: &Ctx) -> String {
                     let vs_cub = f("cubature").map(|q| format!(" (× cubature: {:.2})", c.ms / q.ms)).unwrap_or_default();
                     ratios.push(format!("{:.2}× in {room} at {w}×{h}{vs_cub}", c.ms / p.ms));
                 }
+                if let Some(a) = f("auto+ltc") {
+                    let vs_ltc = f("cubature+ltc").map(|q| format!(" (× cubature+ltc: {:.2})", a.ms / q.ms)).unwrap_or_default();
+                    auto_ratios.push(format!("{:.2}× in {room} at {w}×{h}{vs_ltc}", a.ms / p.ms));
+                }
             }
         }
-        let worst = rows
-            .iter()
-            .filter(|r| r.case.starts_with("office-glossy") && r.method == "cubature+ltc")
-            .filter_map(|c| rows.iter().find(|p| p.case == c.case && p.method == "point" && (p.width, p.height) == (c.width, c.height)).map(|p| c.ms / p.ms))
-            .fold(0.0, f64::max);
+        let worst = |m: &str| {
+            rows.iter()
+                .filter(|r| r.case.starts_with("office-glossy") && r.method == m)
+                .filter_map(|c| rows.iter().find(|p| p.case == c.case && p.method == "point" && (p.width, p.height) == (c.width, c.height)).map(|p| c.ms / p.ms))
+                .fold(0.0, f64::max)
+        };
+        let verdict = |w: f64| if w <= 6.0 { "within the goal everywhere" } else { "**over the goal** where above 6×" };
         s += &format!(
-            "\nTime ratio `cubature+ltc` / `point` on {} (goal ≤ 6× on the same adapter): {} — {}.\n\n",
+            "\nTime ratio `cubature+ltc` / `point` on {} (goal ≤ 6× on the same adapter): {} — {}.\n",
             cx.adapter,
             ratios.join(", "),
-            if worst <= 6.0 { "within the goal everywhere" } else { "**over the goal** where above 6×" }
+            verdict(worst("cubature+ltc"))
         );
+        if !auto_ratios.is_empty() {
+            s += &format!(
+                "\n`auto+ltc` (`auto`'s level of detail for the specular term as well; src/shading/auto_ltc.rs) / `point`: {} — {}.\n",
+                auto_ratios.join(", "),
+                verdict(worst("auto+ltc"))
+            );
+        }
+        s += "\n";
         for c in &cx.glossy_gpu {
             s += &format!(
                 "- {}: GPU `specular-reference` over {} frames, estimated noise NRMSE {:.4} (mean rel {:.4}; half against half). The specular term alone over the frame: `cubature+ltc` NRMSE {:.4}, mean rel {:.4}, max rel {:.3} over {} lit pixels (the reference's noise there: NRMSE {:.4}). At {} sampled pixels, GPU against CPU (`specular-reference` with {}² samples per set): `specular-reference` NRMSE {:.4}, `cubature+ltc` NRMSE {:.2e}.\n",
@@ -912,10 +930,12 @@ fn glossy_report(cx: &Ctx) -> String {
         s += "Near-field glossy set (CPU), mean over luminaires:\n\n| case | method | NRMSE | mean rel | max rel | evals/s (median) |\n|---|---|---|---|---|---|\n";
         for (case, m, what) in [
             ("near-field-glossy", "cubature+ltc", ""),
+            ("near-field-glossy", "auto+ltc", ""),
             ("near-field-glossy", "cubature", " (ρE/π, no specular)"),
             ("near-field-glossy", "cubature-adaptive", " (ρE/π, no specular: `cubature+ltc`'s diffuse term)"),
             ("near-field-glossy", "specular-reference", ""),
             ("near-field-specular", "cubature+ltc", " (specular term)"),
+            ("near-field-specular", "auto+ltc", " (specular term)"),
             ("near-field-specular", "specular-reference", " (specular term)"),
         ] {
             let v = get(m, case);

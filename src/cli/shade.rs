@@ -18,8 +18,8 @@
 //! "roughness": 0.3, "specular": 0.04}` (each material field optional: the matte defaults albedo 0.5,
 //! roughness 1, specular 0; `roughness` is perceptual, GGX α = roughness², see `shading::ggx`). With an
 //! eye the answer also has `"luminance_cd_m2": {"<method>": cd/m², …}`, the luminance leaving the point
-//! towards the eye: ρE/π for every asked (diffuse) method, plus `cubature+ltc` and
-//! `specular-reference` (diffuse + specular). `material` without `eye` is an error.
+//! towards the eye: ρE/π for every asked (diffuse) method, a glossy one asked (`auto+ltc`) its own, plus
+//! `cubature+ltc` and `specular-reference` (diffuse + specular). `material` without `eye` is an error.
 use crate::luminaire::Luminaire;
 use crate::photometry::Photometry;
 use crate::shading::ggx::Material;
@@ -271,4 +271,4 @@ pub fn run(args: &[String]) -> u8 {
 const HELP: &str = "each line: {\"photometry\": PATH, \"luminaire\": {\"position\": [x,y,z], \"nadir\": [0,0,-1], \"c0\": [1,0,0], \"polygon\": [[x,y,z],...]}, \"point\": [x,y,z], \"normal\": [x,y,z], \"methods\": [\"all\"]}
 optional: \"eye\": [x,y,z], \"material\": {\"albedo\": 0.5, \"roughness\": 0.3, \"specular\": 0.04} (roughness perceptual, GGX alpha = roughness^2)
 answer: {\"illuminance_lx\": {\"point\": lx, ...}[, \"luminance_cd_m2\": {\"point\": cd/m2, ..., \"cubature+ltc\": .., \"specular-reference\": ..}]} or {\"error\": \"...\"}
-methods: point structured mrp closest cubature-eq9 cubature cubature-dotout mc mc:N reference lambert cubature-adaptive cubature-adaptive:N auto auto:T all; glossy: cubature+ltc specular-reference";
+methods: point structured mrp closest cubature-eq9 cubature cubature-dotout mc mc:N reference lambert cubature-adaptive cubature-adaptive:N auto auto:T all; glossy: cubature+ltc auto+ltc auto+ltc:T specular-reference";

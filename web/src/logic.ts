@@ -85,7 +85,8 @@ export function arrayPositions(size: [number, number, number], rows: number, col
 
 /** The glossy methods, which need the GGX LTC table (public/ltc/ggx.bin) before they can run. */
 export function isGlossyMethod(method: string): boolean {
-  return method === 'cubature+ltc' || method === 'specular-reference';
+  const m = method.trim();
+  return m === 'cubature+ltc' || m === 'specular-reference' || m === 'auto+ltc' || m.startsWith('auto+ltc:');
 }
 
 /** Lux as people read it: 3 significant figures, no exponent below 1e6. */

@@ -174,7 +174,7 @@ test('switching #method changes the picture', async () => {
   const { page, context, errors } = await openApp(env);
   await settle(page);
   const values = await page.locator('#method option').evaluateAll((o) => o.map((x) => x.value));
-  assert.deepEqual(values, ['point', 'structured', 'mrp', 'closest', 'cubature-eq9', 'cubature', 'cubature-dotout', 'mc', 'reference', 'lambert', 'cubature-adaptive', 'auto', 'cubature+ltc', 'specular-reference']);
+  assert.deepEqual(values, ['point', 'structured', 'mrp', 'closest', 'cubature-eq9', 'cubature', 'cubature-dotout', 'mc', 'reference', 'lambert', 'cubature-adaptive', 'auto', 'cubature+ltc', 'auto+ltc', 'specular-reference']);
   await page.selectOption('#view', 'illuminance');
   await settle(page);
   const cub = await canvasPixels(page);

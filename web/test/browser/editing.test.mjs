@@ -385,6 +385,16 @@ test('a glossy floor with cubature+ltc shows the luminaires\' reflections (LTC t
   assert.ok(best.gain > 15, `highlight of the luminaire at ${best.l}: +${best.gain.toFixed(1)} luma at ${best.css}`);
   // the floor changed, the rest (walls, desk) hardly
   assert.ok(meanAbsDiff(matte, glossy) > 0.5, `the picture changed by only ${meanAbsDiff(matte, glossy)}`);
+  // auto+ltc (the level of detail for the specular term too) shows the same reflection
+  await page.selectOption('#method', 'auto+ltc');
+  await settle(page);
+  assert.equal((await sceneOf(page)).method, 'auto+ltc');
+  const lod = await canvasPixels(page);
+  const lodGain = box(lod, best.css, 2) - box(matte, best.css, 2);
+  console.log(`auto+ltc: the same reflection +${lodGain.toFixed(1)} luma (cubature+ltc +${best.gain.toFixed(1)})`);
+  assert.ok(Math.abs(lodGain - best.gain) < 0.25 * best.gain, `auto+ltc's reflection +${lodGain.toFixed(1)} against cubature+ltc's +${best.gain.toFixed(1)}`);
+  await page.selectOption('#method', 'cubature+ltc');
+  await settle(page);
   // back to matte: the picture returns
   await setInput(page, 'rough-floor', 1);
   await setInput(page, 'spec-floor', 0);

@@ -2,8 +2,13 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   isPhotometryFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
-  sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg,
+  sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod,
 } from '../../src/logic.ts';
+
+test('the glossy methods need the LTC table', () => {
+  for (const m of ['cubature+ltc', 'specular-reference', 'auto+ltc', 'auto+ltc:5']) assert.ok(isGlossyMethod(m), m);
+  for (const m of ['auto', 'auto:10', 'cubature', 'point']) assert.ok(!isGlossyMethod(m), m);
+});
 
 test('photometry file names', () => {
   assert.ok(isPhotometryFile('a.ldt'));
