@@ -22,6 +22,18 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use wasm_bindgen::prelude::*;
 
+/// Frames a method accumulates in the page before it stops refining: 1 for the deterministic ones;
+/// `reference` 16 (one GPU frame is already within ~5e-4 of the CPU's, each further one shifts its
+/// quadrature's panels); `mc` and `specular-reference` 256 (their noise falls as 1/√frames: 1/16 of
+/// one frame's).
+pub fn progressive_cap(m: Method) -> u32 {
+    match m {
+        Method::Reference => 16,
+        Method::Mc { .. } | Method::SpecularReference => 256,
+        _ => 1,
+    }
+}
+
 /// Distance below the ceiling of a luminaire placed "recessed" (its luminous plane), metres.
 pub const RECESSED_OFFSET_M: f64 = 0.002;
 
@@ -486,9 +498,10 @@ impl App {
     }
 
     /// Renders one frame into the canvas: the method's illuminance (one more frame for progressive
-    /// methods; deterministic ones are computed once per change), one more reference frame when the
-    /// view needs it, then the display pass. Returns `{"frames", "reference_frames", "accumulating",
-    /// "cpu_ms"}`; `accumulating` is true while more frames would refine the picture.
+    /// methods, up to [`progressive_cap`]; deterministic ones are computed once per change), one more
+    /// reference frame when the view needs it, then the display pass. Returns `{"frames",
+    /// "reference_frames", "accumulating", "cpu_ms"}`; `accumulating` is true while more frames would
+    /// refine the picture.
     pub fn render(&mut self) -> Result<String, JsError> {
         let t0 = now_ms();
         let need_ref = self.view == "difference" || self.view == "split";
@@ -500,8 +513,13 @@ impl App {
                 self.renderer.reset();
             }
         }
-        self.renderer.accumulate(1).map_err(js_err)?;
-        if need_ref {
+        // progressive methods refine up to a cap (then the page idles: no GPU work for a still picture)
+        let cap = progressive_cap(self.scene.method);
+        let (f0, r0) = self.renderer.frames();
+        if f0 < cap {
+            self.renderer.accumulate(1).map_err(js_err)?;
+        }
+        if need_ref && r0 < progressive_cap(Method::Reference) {
             self.renderer.accumulate_reference(1).map_err(js_err)?;
         }
         let frame = match self.gpu.surface.get_current_texture() {
@@ -528,8 +546,7 @@ impl App {
         self.renderer.draw_split(&target, &p, split_px);
         self.renderer.queue().present(frame);
         let (frames, ref_frames) = self.renderer.frames();
-        let progressive = |m: Method| matches!(m, Method::Mc { .. } | Method::Reference);
-        let accumulating = progressive(self.scene.method) || need_ref;
+        let accumulating = frames < cap || (need_ref && ref_frames < progressive_cap(Method::Reference));
         Ok(json!({ "frames": frames, "reference_frames": ref_frames, "accumulating": accumulating,
                    "cpu_ms": now_ms() - t0, "gpu_ms": null })
         .to_string())

@@ -74,7 +74,16 @@ function clearAlert(): void {
 alertBox.addEventListener('click', clearAlert);
 
 function errText(e: unknown): string {
-  return e instanceof Error ? e.message : String(e);
+  // the CPU's work-plane errors name the CLI's flags (`--spacing: …`); the page names its fields
+  return (e instanceof Error ? e.message : String(e)).replace(/^--(height|spacing):/, '$1:');
+}
+
+/** The number in input `id`; an empty or non-numeric field is an error naming `label` (not a silent 0). */
+function numField(id: string, label: string): number {
+  const raw = $<HTMLInputElement>(id).value.trim();
+  const v = Number(raw);
+  if (raw === '' || !Number.isFinite(v)) throw new Error(`${label}: '${raw}' is not a number`);
+  return v;
 }
 
 function scene(): SceneJson {
@@ -123,9 +132,11 @@ function renderLibrary(): void {
 }
 
 /** Parses and adds a file; returns its library name, or null after showing one alert. */
-function addToLibrary(fileName: string, bytes: Uint8Array, builtin: boolean): string | null {
+/** Adds a file to the library; its error goes to `errors` when given (several files at once), else to the alert. */
+function addToLibrary(fileName: string, bytes: Uint8Array, builtin: boolean, errors?: string[]): string | null {
+  const fail = (msg: string) => (errors ? errors.push(msg) : showAlert(msg));
   if (!isPhotometryFile(fileName)) {
-    showAlert(`${fileName}: not a photometric file (expected .ldt or .ies)`);
+    fail(`${fileName}: not a photometric file (expected .ldt or .ies)`);
     return null;
   }
   const same = library.get(fileName);
@@ -134,7 +145,7 @@ function addToLibrary(fileName: string, bytes: Uint8Array, builtin: boolean): st
   try {
     info = JSON.parse(app!.loadPhotometry(name, bytes)) as Info;
   } catch (e) {
-    showAlert(errText(e));
+    fail(errText(e));
     return null;
   }
   library.set(name, { name, bytes, info, builtin });
@@ -148,11 +159,13 @@ function sameBytes(a: Uint8Array, b: Uint8Array): boolean {
 
 async function addFiles(files: File[], at: { x: number; y: number } | null): Promise<void> {
   let k = 0;
+  // every bad file's message, one per line, in the one alert (a good file after it does not hide it)
+  const errors: string[] = [];
+  clearAlert();
   for (const f of files) {
     const bytes = new Uint8Array(await f.arrayBuffer());
-    const name = addToLibrary(f.name, bytes, false);
+    const name = addToLibrary(f.name, bytes, false, errors);
     if (!name) continue;
-    clearAlert();
     selectedLib = name;
     const s = scene();
     let x = s.room.size[0] / 2;
@@ -167,6 +180,7 @@ async function addFiles(files: File[], at: { x: number; y: number } | null): Pro
     place(name, x, y);
     k++;
   }
+  if (errors.length > 0) showAlert(errors.join('\n'));
   renderLibrary();
 }
 
@@ -438,10 +452,11 @@ function wireControls(): void {
   $<HTMLInputElement>('rotation').addEventListener('change', (e) => {
     if (selectedLum < 0) return;
     try {
-      app!.rotateLuminaire(selectedLum, Number((e.target as HTMLInputElement).value));
+      app!.rotateLuminaire(selectedLum, numField('rotation', 'rotation'));
       changed();
     } catch (err) {
       showAlert(errText(err));
+      syncSelection();
     }
   });
   $<HTMLInputElement>('height').addEventListener('change', (e) => {
@@ -486,7 +501,17 @@ function wireControls(): void {
     const name = selectedLib ?? [...library.keys()][0];
     if (!name) return;
     const s = scene();
-    const pos = arrayPositions(s.room.size, Number($<HTMLInputElement>('rows').value), Number($<HTMLInputElement>('cols').value), mountZ());
+    let rows: number;
+    let cols: number;
+    try {
+      rows = numField('rows', 'rows');
+      cols = numField('cols', 'columns');
+      if (!(Number.isInteger(rows) && Number.isInteger(cols) && rows >= 1 && cols >= 1)) throw new Error(`array: ${rows} × ${cols} is not a count of rows × columns (whole numbers ≥ 1)`);
+    } catch (e) {
+      showAlert(errText(e));
+      return;
+    }
+    const pos = arrayPositions(s.room.size, rows, cols, mountZ());
     // all or nothing: the scene as it was when one placement fails
     const before = app!.sceneJson();
     try {
@@ -499,20 +524,46 @@ function wireControls(): void {
     changed();
   });
   const roomInput = (): void => {
-    const v = (id: string): number => Number($<HTMLInputElement>(id).value);
     try {
-      app!.setRoom(v('room-x'), v('room-y'), v('room-z'), v('refl-floor'), v('refl-walls'), v('refl-ceiling'));
+      const size: [number, number, number] = [numField('room-x', 'room.size[0]'), numField('room-y', 'room.size[1]'), numField('room-z', 'room.size[2]')];
+      const refl: [number, number, number] = [numField('refl-floor', 'room.reflectance.floor'), numField('refl-walls', 'room.reflectance.walls'), numField('refl-ceiling', 'room.reflectance.ceiling')];
+      const s = scene();
+      const oldZ = s.room.size[2];
+      // a luminaire mounted at the ceiling (within 1 m of it) moves with it; every luminaire must stay in
+      // the room (light from outside would pass through its walls)
+      const moved = s.luminaires.map((l): [number, number, number] => {
+        const below = oldZ - l.position[2];
+        return [l.position[0], l.position[1], below >= 0 && below <= 1 ? size[2] - below : l.position[2]];
+      });
+      moved.forEach((p, i) => {
+        if (p.some((c, k) => c < 0 || c > (size[k] ?? 0))) {
+          throw new Error(`room.size: luminaires[${i}] at (${p.map((c) => c.toFixed(2)).join(', ')}) m would be outside a ${size.join(' × ')} m room; move or delete it first`);
+        }
+      });
+      // all or nothing (as the array tool)
+      const before = app!.sceneJson();
+      try {
+        app!.setRoom(size[0], size[1], size[2], refl[0], refl[1], refl[2]);
+        moved.forEach((p, i) => {
+          if (p[2] !== s.luminaires[i]?.position[2]) app!.moveLuminaire(i, p[0], p[1], p[2]);
+        });
+      } catch (e) {
+        app!.setScene(before);
+        throw e;
+      }
       clearAlert();
       changed();
     } catch (e) {
       showAlert(errText(e));
+      // the fields show the room as it is (a bad value does not block the next edit)
+      syncRoomInputs();
     }
   };
   for (const id of ['room-x', 'room-y', 'room-z', 'refl-floor', 'refl-walls', 'refl-ceiling']) $(id).addEventListener('change', roomInput);
   for (const surface of MATERIAL_SURFACES) {
     const input = (): void => {
       try {
-        app!.setMaterial(surface, Number($<HTMLInputElement>(`rough-${surface}`).value), Number($<HTMLInputElement>(`spec-${surface}`).value));
+        app!.setMaterial(surface, numField(`rough-${surface}`, `${surface} roughness`), numField(`spec-${surface}`, `${surface} specular`));
         clearAlert();
         changed();
       } catch (e) {
@@ -556,8 +607,8 @@ let wpResult: { r: WorkPlaneResult; h: number } | null = null;
 
 function workplane(csv: boolean): void {
   try {
-    const h = Number($<HTMLInputElement>('wp-height').value);
-    const sp = Number($<HTMLInputElement>('wp-spacing').value);
+    const h = numField('wp-height', 'height');
+    const sp = numField('wp-spacing', 'spacing');
     const desk = $<HTMLSelectElement>('wp-over').value === 'desk';
     const r = JSON.parse(desk ? app!.deskWorkplane(sp) : app!.workplane(h, sp)) as WorkPlaneResult;
     wpResult = { r, h };
@@ -910,10 +961,30 @@ async function start(): Promise<void> {
     async () => (await (office ?? fetchBytes('scenes/office.json').then((b) => new TextDecoder().decode(b)))),
   ];
   for (const c of candidates) {
-    const json = await c();
+    let json = await c();
     if (!json) continue;
+    // a link can carry only the built-in files: luminaires of a file this browser lacks are left out
+    // (with one message), not the whole scene
+    let missing: string[] = [];
+    try {
+      const v = JSON.parse(json) as SceneJson;
+      if (Array.isArray(v.luminaires)) {
+        // (the wasm resolves a path by its file name too: `../luminaires/x.ldt` is the library's `x.ldt`)
+        const known = (n: unknown): boolean => typeof n !== 'string' || library.has(n) || library.has(n.split(/[\\/]/).pop() ?? n);
+        missing = [...new Set(v.luminaires.map((l) => l.photometry).filter((n) => !known(n)))];
+        if (missing.length > 0) {
+          const n0 = v.luminaires.length;
+          v.luminaires = v.luminaires.filter((l) => known(l.photometry));
+          json = JSON.stringify(v);
+          missing = [`scene: ${n0 - v.luminaires.length} of ${n0} luminaires left out: ${missing.join(', ')} ${missing.length > 1 ? 'are' : 'is'} not in this browser's library (load the file, then place them again)`];
+        }
+      }
+    } catch {
+      /* not JSON: setSceneJson says so */
+    }
     try {
       await setSceneJson(json);
+      if (missing[0]) showAlert(missing[0]);
       break;
     } catch (e) {
       showAlert(`scene not loaded: ${errText(e)}`);

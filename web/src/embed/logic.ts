@@ -219,6 +219,14 @@ export function parseView(v: string | null): ViewName {
 }
 
 /** `interaction`: orbit (default) | none; also on/off, true/false. */
+/** `loading`: lazy (default) or eager. */
+export function parseLoading(v: string | null): 'lazy' | 'eager' {
+  const s = (v ?? '').trim().toLowerCase();
+  if (s === '' || s === 'lazy') return 'lazy';
+  if (s === 'eager') return 'eager';
+  throw new Error(`loading="${v}": expected lazy or eager`);
+}
+
 export function parseInteraction(v: string | null): boolean {
   const s = (v ?? '').trim().toLowerCase();
   if (s === '' || s === 'orbit' || s === 'on' || s === 'true' || s === 'auto') return true;

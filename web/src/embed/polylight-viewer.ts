@@ -9,7 +9,7 @@ import {
 } from './runtime.ts';
 import {
   ROOMS, isPreset, roomFromScene, parseNumberAttr, parseCountAttr, parseSpacing, layout, mountingZ, parseOrbit,
-  resolveOrbit, cameraFor, autoExposure, parseView, parseInteraction, formatOrbit, maxInside, type Room, type Vec3,
+  resolveOrbit, cameraFor, autoExposure, parseView, parseInteraction, parseLoading, formatOrbit, maxInside, type Room, type Vec3,
 } from './logic.ts';
 import { CSS } from './style.ts';
 
@@ -316,6 +316,8 @@ export class PolylightViewer extends HTMLElement implements Drawable {
     let view;
     try {
       view = parseView(this.getAttribute('view'));
+      parseInteraction(this.getAttribute('interaction'));
+      parseLoading(this.getAttribute('loading'));
     } catch (e) {
       this.showError('attribute', errText(e));
       return;
@@ -338,7 +340,9 @@ export class PolylightViewer extends HTMLElement implements Drawable {
         this.app = App.createShared(dev, this.gpuCanvas);
         this.loadedKey = '';
       } catch (e) {
-        await this.showFallback(`WebGPU is not usable here (${errText(e)}).`);
+        // (the adapter's reason is long and technical: in the status's tooltip, not its text)
+        this.statusEl.title = errText(e);
+        await this.showFallback('WebGPU is not usable here.');
         return;
       }
     }
@@ -355,7 +359,10 @@ export class PolylightViewer extends HTMLElement implements Drawable {
     }
     try {
       if (isPreset(roomAttr)) room = ROOMS[roomAttr];
-      else {
+      else if (!/[/.:]/.test(roomAttr)) {
+        // a bare word is a preset's name, not a URL (no request for a typo)
+        throw new Error('not a preset room, nor the URL of a scene file (….json)');
+      } else {
         const url = new URL(roomAttr, document.baseURI).href;
         room = roomFromScene(JSON.parse(new TextDecoder().decode(await fetchBytes(url))));
       }
@@ -430,6 +437,8 @@ export class PolylightViewer extends HTMLElement implements Drawable {
     this.showView(view);
     this.dirty = true;
     this.owesFirstFrame = this.frames === 0 && this.loading === 'eager';
+    // the polar view is drawn now, in 2-D: its event does not wait for a GPU frame
+    if (view === 'polar') this.firePending();
     wake();
   }
 

@@ -166,6 +166,15 @@ test('a malformed file shows one [role=alert] naming it and changes nothing', as
   await page.setInputFiles('#file-input', { name: 'notes.txt', mimeType: 'text/plain', buffer: Buffer.from('hello') });
   await page.waitForFunction(() => document.getElementById('alert').textContent.startsWith('notes.txt'));
   assert.equal(await libCount(page), n0);
+  // a bad file among good ones: the good one is added, the alert still names the bad one
+  await page.setInputFiles('#file-input', [
+    { name: 'broken.ies', mimeType: 'application/octet-stream', buffer: bad },
+    { name: 'soft_arrow.ies', mimeType: 'application/octet-stream', buffer: readData('soft_arrow.ies') },
+  ]);
+  await page.waitForFunction((n) => document.querySelectorAll('#library li').length > n, n0);
+  await alert.waitFor({ state: 'visible' });
+  assert.match(await alert.textContent(), /^broken\.ies: .*line \d+/);
+  assert.equal(await libCount(page), n0 + 1);
   assert.deepEqual(errors, []);
   await context.close();
 });

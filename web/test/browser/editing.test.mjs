@@ -243,6 +243,29 @@ test('room size and reflectances are editable; a bad value is refused with one a
   await alert.waitFor({ state: 'visible' });
   assert.match(await alert.textContent(), /walls/);
   assert.deepEqual((await sceneOf(page)).room, s.room);
+  // a bad size: one alert, the field shows the room again, and the next edit is its own
+  await setInput(page, 'room-x', 0);
+  await page.waitForFunction(() => /room\.size/.test(document.getElementById('alert').textContent));
+  assert.equal(await page.locator('#room-x').inputValue(), '7');
+  await setInput(page, 'refl-floor', 0.3);
+  await settle(page);
+  assert.equal((await sceneOf(page)).room.reflectance.floor, 0.3);
+  // an empty field is no silent 0
+  await setInput(page, 'rough-floor', '');
+  await page.waitForFunction(() => /floor roughness/.test(document.getElementById('alert').textContent));
+  assert.notEqual((await sceneOf(page)).room.materials?.floor?.roughness, 0);
+  // a lower ceiling takes the ceiling-mounted luminaires with it; a narrower room that would leave one outside is refused
+  const z0 = s.room.size[2];
+  const dz = (await sceneOf(page)).luminaires.map((l) => z0 - l.position[2]);
+  await setInput(page, 'room-z', z0 - 0.4);
+  await settle(page);
+  const low = await sceneOf(page);
+  assert.equal(low.room.size[2], z0 - 0.4);
+  low.luminaires.forEach((l, i) => assert.ok(Math.abs(low.room.size[2] - l.position[2] - dz[i]) < 1e-9, `luminaire ${i} at ${l.position}`));
+  const xmax = Math.max(...low.luminaires.map((l) => l.position[0]));
+  await setInput(page, 'room-x', xmax - 0.1);
+  await page.waitForFunction(() => /outside/.test(document.getElementById('alert').textContent));
+  assert.deepEqual((await sceneOf(page)).room.size, low.room.size);
   assert.deepEqual(errors, []);
   await context.close();
 });

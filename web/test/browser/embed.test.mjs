@@ -249,10 +249,18 @@ test('attributes change the view, reflect to properties and fire change events',
   await page.evaluate(() => document.getElementById('v').setAttribute('room', 'no-room.json'));
   await page.waitForFunction(() => document.getElementById('v').state === 'error', null, { timeout: 60000 });
   assert.match(await page.evaluate(() => document.getElementById('v').shadowRoot.querySelector('[part=error]').textContent), /room="no-room\.json": .*room\.size/);
+  // a bare word that is no preset: an error, and no request for it
+  const reqs = [];
+  page.on('request', (r) => reqs.push(r.url()));
+  await page.evaluate(() => document.getElementById('v').setAttribute('room', 'garage'));
+  await page.waitForFunction(() => /room="garage": not a preset/.test(document.getElementById('v').shadowRoot.querySelector('[part=error]').textContent), null, { timeout: 60000 });
+  assert.ok(!reqs.some((u) => u.endsWith('/garage')), reqs.join(' '));
   await step(() => document.getElementById('v').setAttribute('room', 'shop'));
-  // polar: a 2-D diagram with the two coloured curves
+  // polar: a 2-D diagram with the two coloured curves, and its change event
+  const nPolar = await page.evaluate(() => window.__changes.length);
   await page.evaluate(() => document.getElementById('v').setAttribute('view', 'polar'));
   await page.waitForFunction(() => !document.getElementById('v').shadowRoot.querySelector('[part=polar]').hidden, null, { timeout: 60000 });
+  await page.waitForFunction((n) => window.__changes.length > n, nPolar, { timeout: 60000 });
   const polar = await shot(page, '#v');
   let orange = 0;
   let blue = 0;

@@ -3,7 +3,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   ROOMS, isPreset, roomFromScene, parseNumberAttr, parseCountAttr, parseSpacing, layout, mountingZ, parseOrbit,
-  formatOrbit, maxInside, resolveOrbit, cameraFor, autoExposure, parseView, parseInteraction, type Vec3,
+  formatOrbit, maxInside, resolveOrbit, cameraFor, autoExposure, parseView, parseInteraction, parseLoading, type Vec3,
 } from '../../src/embed/logic.ts';
 
 test('room presets: office, corridor, shop; boxes inside the room', () => {
@@ -112,6 +112,10 @@ test('view and interaction attributes', () => {
   assert.throws(() => parseView('wireframe'), /view="wireframe"/);
   assert.equal(parseInteraction(null), true);
   assert.equal(parseInteraction('none'), false);
+  assert.throws(() => parseInteraction('bogus'), /interaction="bogus"/);
+  assert.equal(parseLoading(null), 'lazy');
+  assert.equal(parseLoading(' Eager '), 'eager');
+  assert.throws(() => parseLoading('bogus'), /loading="bogus": expected lazy or eager/);
   assert.equal(parseInteraction('OFF'), false);
   assert.throws(() => parseInteraction('maybe'), /interaction/);
 });
