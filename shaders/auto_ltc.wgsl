@@ -170,7 +170,7 @@ fn auto_ltc_candidate(li: u32, x: AutoLtcPix) -> vec2f {
 // luminaires, auto_ltc_classify (per pixel; auto_ltc::luminance_scene): L̂ = ρE/π + Σ dimming·S over
 // every luminaire's point candidate; the group's luminaires whose candidate's dimming × error is within
 // tol·L̂/√N (N the luminaires) add their S to `spec_accum`, the others go, as a bit mask, into the
-// list (auto's work buffer: its first list), which auto_ltc_args turns into an indirect size and
+// list (auto's work buffer: its first list), which auto's own auto_dispatch_args turns into an indirect size and
 // auto_ltc_full evaluates with cubature+ltc's specular term — a list, not a branch, for the reason
 // auto.wgsl gives (a SIMD rasteriser pays for the dear branch in every lane of a group).
 @compute @workgroup_size(8, 8)
@@ -217,14 +217,6 @@ fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u) {
             auto_work.items[k] = vec4u(idx, mask, 0u, 0u);
         }
     }
-}
-
-@compute @workgroup_size(1)
-fn auto_ltc_args() {
-    let cap = arrayLength(&auto_work.items) / 3u;
-    auto_args[0] = (min(atomicLoad(&auto_work.n1), cap) + 63u) / 64u;
-    auto_args[1] = 1u;
-    auto_args[2] = 1u;
 }
 
 @compute @workgroup_size(64)

@@ -169,13 +169,7 @@ fn a_looser_tolerance_never_refines_more() {
 /// Poses around the office's two luminaires: points at 0.3 to 8 diameters from the centroid in
 /// every direction, normals in every direction (a deterministic xorshift sequence).
 fn poses(lum: &Luminaire, count: usize, mut f: impl FnMut(DVec3, DVec3)) {
-    let mut x = 0x9e3779b97f4a7c15u64;
-    let mut rnd = move || {
-        x ^= x << 13;
-        x ^= x >> 7;
-        x ^= x << 17;
-        (x >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rnd = xorshift(0x9e3779b97f4a7c15);
     let s = lum.diameter();
     for _ in 0..count {
         let mut unit = || loop {

@@ -25,13 +25,7 @@ fn luminaires() -> Vec<Luminaire> {
 
 /// Points on a floor and a wall, eyes and roughness from a fixed pseudo-random sequence.
 fn cases(n: usize) -> Vec<(DVec3, DVec3, DVec3, f64)> {
-    let mut seed = 0x9e3779b97f4a7c15u64;
-    let mut rnd = move || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rnd = xorshift(0x9e3779b97f4a7c15);
     (0..n)
         .map(|_| {
             let (p, nn) = if rnd() < 0.5 {
@@ -70,9 +64,8 @@ fn the_point_tiers_error_is_within_its_estimate() {
             if err <= a {
                 within += 1;
             }
-            if err / a > 2.0 {
-                let hits = cubature_ltc::lobe_hits(&q, eye - p, &mat, t);
-                eprintln!("  err/est {:.2}: S {s:.4e} full {full:.4e} rel {:.3} est {:.3} beta {beta:.3} z {z:.3} r {r} hits {hits} k {:.2} p {p} eye {eye}", err / a, err / full, a / s, c.length() / lum.diameter());
+            if err / a > 1.0 {
+                eprintln!("  error / estimate {:.2}: S {s:.4e} full {full:.4e} beta' {beta:.3} z' {z:.3} roughness {r} k {:.2} p {p} eye {eye}", err / a, c.length() / lum.diameter());
             }
             worst = worst.max(err / a);
         }

@@ -6,18 +6,8 @@ use std::process::{Command, Stdio};
 use std::sync::Arc;
 
 fn shade(input: &str) -> (Vec<Value>, i32) {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_polylight"))
-        .arg("shade")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("run polylight");
-    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
-    let out = child.wait_with_output().unwrap();
-    let text = String::from_utf8(out.stdout).unwrap();
-    let lines = text.lines().map(|l| serde_json::from_str(l).unwrap_or_else(|e| panic!("not JSON: {l}: {e}"))).collect();
-    (lines, out.status.code().unwrap_or(-1))
+    let (lines, _, code) = shade_bytes(input.as_bytes());
+    (lines, code)
 }
 
 fn data(name: &str) -> String {

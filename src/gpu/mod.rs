@@ -697,11 +697,11 @@ impl Renderer {
             if !self.pipelines.contains_key(&key) {
                 let src = shaders::compose_auto_ltc(tol_permille as f32 * 1e-3);
                 let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
-                for entry in ["auto_ltc_args", "auto_ltc_full", "auto_ltc_classify"] {
+                for entry in ["auto_dispatch_args", "auto_ltc_full", "auto_ltc_classify"] {
                     let label = format!("{key}/{entry}");
                     let p = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
                         label: Some(&label),
-                        layout: Some(if entry == "auto_ltc_args" { &self.auto_layout } else { &self.auto_ltc_layout }),
+                        layout: Some(if entry == "auto_dispatch_args" { &self.auto_layout } else { &self.auto_ltc_layout }),
                         module: &module,
                         entry_point: Some(entry),
                         compilation_options: Default::default(),
@@ -827,6 +827,19 @@ impl Renderer {
         self.accumulate_timed(m, reference, done, frames, true)
     }
 
+    /// Bindings 0–6 of every illuminance pipeline, the accumulator `target` at 5 (common.wgsl).
+    fn illum_entries<'a>(&'a self, target: &'a wgpu::Buffer) -> Vec<wgpu::BindGroupEntry<'a>> {
+        vec![
+            wgpu::BindGroupEntry { binding: 0, resource: self.frame_buf.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 1, resource: self.lum_buf.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&self.profile_view) },
+            wgpu::BindGroupEntry { binding: 3, resource: self.gpos.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 4, resource: self.gnrm.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 5, resource: target.as_entire_binding() },
+            wgpu::BindGroupEntry { binding: 6, resource: wgpu::BindingResource::TextureView(&self.axes_view) },
+        ]
+    }
+
     /// `auto+ltc` (deterministic): `auto`'s passes into the accumulator, then per band and group of ≤ 32
     /// luminaires its specular passes (shaders/auto_ltc.wgsl, its execution note) into `spec_accum`:
     /// clear the list, classify, indirect size, the full tier over the list. The pass timer's end is in
@@ -843,24 +856,16 @@ impl Renderer {
             self.auto_work = Self::make_auto_work(&self.device, cap);
             self.auto_cap = cap;
         }
-        let common = [
-            wgpu::BindGroupEntry { binding: 0, resource: self.frame_buf.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: self.lum_buf.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&self.profile_view) },
-            wgpu::BindGroupEntry { binding: 3, resource: self.gpos.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 4, resource: self.gnrm.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 5, resource: self.accum.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 6, resource: wgpu::BindingResource::TextureView(&self.axes_view) },
-            wgpu::BindGroupEntry { binding: 7, resource: self.auto_work.as_entire_binding() },
-        ];
-        let mut e = common.to_vec();
+        let mut common = self.illum_entries(&self.accum);
+        common.push(wgpu::BindGroupEntry { binding: 7, resource: self.auto_work.as_entire_binding() });
+        let mut e = common.clone();
         e.extend([
             wgpu::BindGroupEntry { binding: 9, resource: self.spec_accum.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 10, resource: self.ltc_buf.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 11, resource: self.tri_buf.as_entire_binding() },
         ]);
         let bg = self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("auto+ltc"), layout: &self.auto_ltc_bgl, entries: &e });
-        let mut e = common.to_vec();
+        let mut e = common;
         e.push(wgpu::BindGroupEntry { binding: 8, resource: self.auto_args.as_entire_binding() });
         let bg_args = self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("auto+ltc indirect size"), layout: &self.auto_bgl, entries: &e });
         let key = m.label();
@@ -883,7 +888,7 @@ impl Renderer {
                 }
                 {
                     let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto+ltc indirect size"), timestamp_writes: None });
-                    pass.set_pipeline(&self.pipelines[&format!("{key}/auto_ltc_args")]);
+                    pass.set_pipeline(&self.pipelines[&format!("{key}/auto_dispatch_args")]);
                     pass.set_bind_group(0, &bg_args, &[]);
                     pass.dispatch_workgroups(1, 1, 1);
                 }
@@ -929,24 +934,16 @@ impl Renderer {
             Method::Mc { samples } => samples.max(1),
             _ => 1,
         };
-        let mut entries = vec![
-            wgpu::BindGroupEntry { binding: 0, resource: self.frame_buf.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: self.lum_buf.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 2, resource: wgpu::BindingResource::TextureView(&self.profile_view) },
-            wgpu::BindGroupEntry { binding: 3, resource: self.gpos.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 4, resource: self.gnrm.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 5, resource: target.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 6, resource: wgpu::BindingResource::TextureView(&self.axes_view) },
-        ];
         let gloss = m.is_specular();
         // Bands of rows of about BAND_PIXELS pixels, one submission each (illum_main.wgsl).
         let band = (self.band_pixels / self.width.max(1)).max(8).div_ceil(8) * 8;
+        if matches!(m, Method::Auto { .. }) && self.auto_cap < band * self.width {
+            self.auto_work = Self::make_auto_work(&self.device, band * self.width);
+            self.auto_cap = band * self.width;
+        }
+        let target = if reference { &self.ref_accum } else { &self.accum };
+        let mut entries = self.illum_entries(target);
         if matches!(m, Method::Auto { .. }) {
-            let cap = band * self.width;
-            if self.auto_cap < cap {
-                self.auto_work = Self::make_auto_work(&self.device, cap);
-                self.auto_cap = cap;
-            }
             entries.push(wgpu::BindGroupEntry { binding: 7, resource: self.auto_work.as_entire_binding() });
             entries.push(wgpu::BindGroupEntry { binding: 8, resource: self.auto_args.as_entire_binding() });
         }

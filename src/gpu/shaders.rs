@@ -89,7 +89,7 @@ pub fn compose_gloss() -> String {
 }
 
 /// The composed WGSL of `auto+ltc`'s specular passes (entry points `auto_ltc_classify`,
-/// `auto_ltc_args`, `auto_ltc_full`; bindings 0–8 as `auto`'s, then spec_accum 9, ltc_table 10,
+/// `auto_ltc_full`, and auto.wgsl's `auto_dispatch_args`; bindings 0–8 as `auto`'s, then spec_accum 9, ltc_table 10,
 /// gloss_tris 11): `auto`'s composition with the tolerance `tol`, the glossy bindings moved, ltc.wgsl and
 /// cubature_ltc.wgsl, then auto_ltc.wgsl (which gives cubature_ltc_spec its lazy E, auto's). Its E
 /// comes from `auto`'s own pipelines ([`compose`]).
@@ -97,13 +97,15 @@ pub fn compose_auto_ltc(tol: f32) -> String {
     let bindings = GLOSS_BINDINGS
         .replace("@group(0) @binding(7) var<storage, read> ltc_table", "@group(0) @binding(10) var<storage, read> ltc_table")
         .replace("@group(0) @binding(8) var<storage, read> gloss_tris", "@group(0) @binding(11) var<storage, read> gloss_tris");
+    format!("{TYPES}\n{}\n{bindings}\nconst AUTO_TOL: f32 = {tol:?};\n{}\n{LTC}\n{CUBATURE_LTC}\n{AUTO}\n{AUTO_LTC}", common(false), auto_tiers())
+}
+
+/// The two methods auto.wgsl dispatches to, before it: point.wgsl and cubature_adaptive.wgsl with
+/// their `method_illuminance` renamed `point_illuminance` / `adaptive_illuminance`, cubature-adaptive's
+/// levels read from auto.wgsl's `auto_levels`.
+fn auto_tiers() -> String {
     let ren = |src: &str, to: &str| src.replace("fn method_illuminance(", &format!("fn {to}("));
-    format!(
-        "{TYPES}\n{}\n{bindings}\nconst AUTO_TOL: f32 = {tol:?};\n{}\n{}\n{LTC}\n{CUBATURE_LTC}\n{AUTO}\n{AUTO_LTC}",
-        common(false),
-        ren(POINT, "point_illuminance"),
-        ren(CUBATURE_ADAPTIVE, "adaptive_illuminance").replace("METHOD_VARIANT", "auto_levels")
-    )
+    format!("{}\n{}", ren(POINT, "point_illuminance"), ren(CUBATURE_ADAPTIVE, "adaptive_illuminance").replace("METHOD_VARIANT", "auto_levels"))
 }
 
 /// The composed WGSL of the progressive `specular-reference` pipeline (entry point `spec_ref_main`):
@@ -121,16 +123,13 @@ pub fn is_progressive(m: Method) -> bool {
 pub fn compose(m: Method) -> Result<String, String> {
     let (_, src, variant) = method_source(m).ok_or_else(|| format!("method '{}' has no WGSL twin yet", m.name()))?;
     if let Method::Auto { tol_permille } = m {
-        // auto.wgsl dispatches to two methods (and its own gauss4): their files with
-        // `method_illuminance` renamed, cubature-adaptive's levels from auto.wgsl's `auto_levels`.
-        let ren = |src: &str, to: &str| src.replace("fn method_illuminance(", &format!("fn {to}("));
-        // Its own entry points (auto_classify, auto_dispatch_args, auto_gauss, auto_near), no illum_main.
+        // auto.wgsl dispatches to two methods (and its own Gauss rules): [`auto_tiers`]. Its own entry
+        // points (auto_classify, auto_dispatch_args, auto_gauss, auto_clipped, auto_near), no illum_main.
         return Ok(format!(
-            "{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\nconst AUTO_TOL: f32 = {:?};\n{}\n{}\n{src}\n",
+            "{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\nconst AUTO_TOL: f32 = {:?};\n{}\n{src}\n",
             common(false),
             tol_permille as f32 * 1e-3,
-            ren(POINT, "point_illuminance"),
-            ren(CUBATURE_ADAPTIVE, "adaptive_illuminance").replace("METHOD_VARIANT", "auto_levels")
+            auto_tiers()
         ));
     }
     Ok(format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{src}\n{ILLUM_MAIN}", common(m == Method::Reference)))

@@ -82,3 +82,14 @@ pub fn real_files() -> Vec<PathBuf> {
 pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
 }
+
+/// A deterministic pseudo-random sequence in [0, 1) (xorshift64, Marsaglia 2003) from `seed` (≠ 0).
+pub fn xorshift(seed: u64) -> impl FnMut() -> f64 {
+    let mut x = seed;
+    move || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
