@@ -1,11 +1,11 @@
 // `auto+ltc`: twin of src/shading/auto_ltc.rs (issues 6 and 7). Its E is `auto`'s (auto.wgsl's passes,
-// run first into `accum`); this pass adds, per pixel, each luminaire's specular term into `spec_accum`:
-// the point tier where it holds (the luminaire as a point light through the LTC,
-// S = norm·F(v·h_ω)·D(ω)·I(−ω)/d², one profile lookup), else `cubature+ltc`'s own (cubature_ltc_spec,
-// with its mean luminance L̄ = E/P from auto's own E for the luminaire, computed only in its fallback). The point holds (auto_ltc::tier)
-// where the polygon is wholly in front of the surface (n·(c − p) ≥ R), auto's model takes the point
-// for the diffuse term at the tolerance, and the polygon's image under M⁻¹ is small,
-// β' = R/(d − R)·‖M⁻¹‖_F/|M⁻¹ω| ≤ AUTO_LTC_BETA_MAX, with its cap above the LTC's horizon.
+// run first into `accum`); these passes add, per pixel, each luminaire's specular term into `spec_accum`:
+// the point tier where its estimated error fits the pixel's budget (the luminaire as a point light
+// through the LTC, S = norm·F(v·h_ω)·D(ω)·I(−ω)/d², one profile lookup; its relative error
+// e_L + 2β'² + (β'/z')², e_L from auto's model, β' the polygon's angular radius stretched by the LTC's
+// normalised map, z' its image's height above the LTC's horizon: auto_ltc::point_candidate), else
+// `cubature+ltc`'s own (cubature_ltc_spec, with its mean luminance L̄ = E/P from auto's own E for the
+// luminaire, computed only in its fallback).
 // Composition (src/gpu/shaders.rs, compose_auto_ltc): auto's, with cubature+ltc's bindings moved to
 // 10–11 (auto's work list and indirect sizes keep 7 and 8), ltc.wgsl, cubature_ltc.wgsl, then this file.
 const AUTO_LTC_BETA_MAX: f32 = 0.5; // auto_ltc::BETA_MAX

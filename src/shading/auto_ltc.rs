@@ -50,7 +50,7 @@ use glam::{DMat3, DVec3};
 
 /// Largest stretched angular radius β' (radians) of the polygon's image for the point tier.
 pub const BETA_MAX: f64 = 0.5;
-/// The point tier's relative error estimate is e_L + BETA_GAIN·(β'² + (β'/z')²) (module comment).
+/// The point tier's relative error estimate is e_L + BETA_GAIN·β'² + (β'/z')² (module comment).
 pub const BETA_GAIN: f64 = 2.0;
 
 /// The view's LTC setup at a point: unit view, shading frame (t1, t2) and the table cell's M⁻¹.
@@ -101,7 +101,7 @@ pub fn stretch(vw: &View, n: DVec3, w: DVec3, r: f64, d: f64) -> (f64, f64) {
 }
 
 /// The point tier's candidate for luminaire `q.lum` (module comment): its S (undimmed) and an estimate
-/// of its absolute error — (e_L + BETA_GAIN·(β'² + (β'/z')²))·S where the image's cap lies above the
+/// of its absolute error — (e_L + BETA_GAIN·β'² + (β'/z')²)·S where the image's cap lies above the
 /// LTC's horizon (z' its centre's height there, the second term for a cap close to it),
 /// else the bound of S with D_o at the cap's highest point and the Jacobian at its largest,
 /// norm·F·I/d²·(z' + sin β')/π·|det M⁻¹|/(|M⁻¹ω|(1 − β'))³ —, or None where the point cannot hold (no
