@@ -1,6 +1,8 @@
 //! `auto` (issue 6, item 3; src/shading/auto.rs): its gauss4 and gauss5 tiers against Lambert's closed form, the
 //! whole per-pixel budget against `reference` in the standard room, and the budget's monotonicity.
+mod common;
 mod gpu_common;
+use common::xorshift;
 use glam::DVec3;
 use gpu_common::*;
 use polylight::luminaire::Luminaire;
