@@ -27,10 +27,12 @@ use wasm_bindgen::prelude::*;
 /// quadrature's panels); `mc` and `specular-reference` 256 (their noise falls as 1/√frames: 1/16 of
 /// one frame's).
 pub fn progressive_cap(m: Method) -> u32 {
-    match m {
-        Method::Reference => 16,
-        Method::Mc { .. } | Method::SpecularReference => 256,
-        _ => 1,
+    if !crate::gpu::shaders::is_progressive(m) {
+        1
+    } else if m == Method::Reference {
+        16
+    } else {
+        256
     }
 }
 

@@ -827,6 +827,26 @@ impl Renderer {
         self.accumulate_timed(m, reference, done, frames, true)
     }
 
+    /// Rows per band: bands of about BAND_PIXELS pixels (whole 8-row workgroups), one submission each
+    /// (illum_main.wgsl).
+    fn band_rows(&self) -> u32 {
+        (self.band_pixels / self.width.max(1)).max(8).div_ceil(8) * 8
+    }
+
+    /// The luminaires in groups of ≤ 32, one bit each in the work lists' masks (`auto`, `auto+ltc`).
+    fn luminaire_groups(&self) -> Vec<(u32, u32)> {
+        (0..self.n_lums.div_ceil(32).max(1)).map(|g| (32 * g, (32 * g + 32).min(self.n_lums))).collect()
+    }
+
+    /// The work lists hold a band's every pixel (`auto`, `auto+ltc`).
+    fn ensure_auto_work(&mut self, band: u32) {
+        let cap = band * self.width;
+        if self.auto_cap < cap {
+            self.auto_work = Self::make_auto_work(&self.device, cap);
+            self.auto_cap = cap;
+        }
+    }
+
     /// Bindings 0–6 of every illuminance pipeline, the accumulator `target` at 5 (common.wgsl).
     fn illum_entries<'a>(&'a self, target: &'a wgpu::Buffer) -> Vec<wgpu::BindGroupEntry<'a>> {
         vec![
@@ -850,12 +870,8 @@ impl Renderer {
         }
         self.pipeline(m)?;
         self.accumulate_timed(diffuse, false, 0, 1, false)?;
-        let band = (self.band_pixels / self.width.max(1)).max(8).div_ceil(8) * 8;
-        let cap = band * self.width;
-        if self.auto_cap < cap {
-            self.auto_work = Self::make_auto_work(&self.device, cap);
-            self.auto_cap = cap;
-        }
+        let band = self.band_rows();
+        self.ensure_auto_work(band);
         let mut common = self.illum_entries(&self.accum);
         common.push(wgpu::BindGroupEntry { binding: 7, resource: self.auto_work.as_entire_binding() });
         let mut e = common.clone();
@@ -869,7 +885,7 @@ impl Renderer {
         e.push(wgpu::BindGroupEntry { binding: 8, resource: self.auto_args.as_entire_binding() });
         let bg_args = self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("auto+ltc indirect size"), layout: &self.auto_bgl, entries: &e });
         let key = m.label();
-        let chunks: Vec<(u32, u32)> = (0..self.n_lums.div_ceil(32).max(1)).map(|g| (32 * g, (32 * g + 32).min(self.n_lums))).collect();
+        let chunks = self.luminaire_groups();
         let mut y0 = 0;
         while y0 < self.height {
             let rows = band.min(self.height - y0);
@@ -935,11 +951,9 @@ impl Renderer {
             _ => 1,
         };
         let gloss = m.is_specular();
-        // Bands of rows of about BAND_PIXELS pixels, one submission each (illum_main.wgsl).
-        let band = (self.band_pixels / self.width.max(1)).max(8).div_ceil(8) * 8;
-        if matches!(m, Method::Auto { .. }) && self.auto_cap < band * self.width {
-            self.auto_work = Self::make_auto_work(&self.device, band * self.width);
-            self.auto_cap = band * self.width;
+        let band = self.band_rows();
+        if matches!(m, Method::Auto { .. }) {
+            self.ensure_auto_work(band);
         }
         let target = if reference { &self.ref_accum } else { &self.accum };
         let mut entries = self.illum_entries(target);
@@ -970,8 +984,7 @@ impl Renderer {
         let chunks: Vec<(u32, u32)> = if matches!(m, Method::Reference | Method::SpecularReference) && self.n_lums > 1 {
             (0..self.n_lums).map(|i| (i, i + 1)).collect()
         } else if matches!(m, Method::Auto { .. }) {
-            // groups of ≤ 32 luminaires: one bit each in auto's work-list masks
-            (0..self.n_lums.div_ceil(32).max(1)).map(|g| (32 * g, (32 * g + 32).min(self.n_lums))).collect()
+            self.luminaire_groups()
         } else {
             vec![(0, self.n_lums)]
         };

@@ -53,13 +53,15 @@ pub const BETA_MAX: f64 = 0.5;
 /// The point tier's relative error estimate is e_L + BETA_GAIN·β'² + (β'/z')² (module comment).
 pub const BETA_GAIN: f64 = 2.0;
 
-/// The view's LTC setup at a point: unit view, shading frame (t1, t2) and the table cell's M⁻¹.
+/// The view's LTC setup at a point: unit view, shading frame (t1, t2), the table cell's M⁻¹ and
+/// |det M⁻¹|.
 pub struct View {
     pub vn: DVec3,
     pub t1: DVec3,
     pub t2: DVec3,
     pub cell: ltc::Cell,
     pub minv: DMat3,
+    pub det: f64,
 }
 
 /// The view at unit normal `n` towards `v` (from the point to the eye, any length); None where
@@ -76,7 +78,8 @@ pub fn view(n: DVec3, v: DVec3, mat: &Material, table: &LtcTable) -> Option<View
     }
     let (t1, t2) = ggx::view_frame(n, vn);
     let cell = table.lookup(cos_v, mat.roughness);
-    Some(View { vn, t1, t2, minv: cell.minv_mat(), cell })
+    let minv = cell.minv_mat();
+    Some(View { vn, t1, t2, det: minv.determinant().abs(), minv, cell })
 }
 
 /// β' = R/(d − R)·σ and the image's z'/|M⁻¹ω| for the unit direction `w` (world) from the point
@@ -147,12 +150,12 @@ pub fn point_specular(q: &Query, vw: &View, mat: &Material, beta: f64) -> (f64, 
     if !(lo > 0.0) {
         return (0.0, 0.0);
     }
-    let det = vw.minv.determinant().abs();
     let h = (vw.vn + w).normalize_or_zero();
     let f = ggx::fresnel_schlick(mat.specular, vw.vn.dot(h).max(0.0));
-    let k = vw.cell.norm * f * q.lum.intensity_towards(-w) / d2 / std::f64::consts::PI;
-    let dd = (wo.z / lo).max(0.0) * det / (lo * lo * lo);
-    let up = ((wo.z / lo + beta.sin()).max(0.0)) * det / (lo * (1.0 - beta).max(0.05)).powi(3);
+    let k = vw.cell.norm * f * q.lum.intensity_towards(-w) / d2;
+    // D(ω) and its bound over the cap: D_o at the cap's highest point, the Jacobian at its largest
+    let dd = ltc::ltc_eval(&vw.minv, vw.det, wl);
+    let up = ((wo.z / lo + beta.sin()).max(0.0)) / std::f64::consts::PI * vw.det / (lo * (1.0 - beta).max(0.05)).powi(3);
     (super::sanitize(k * dd), super::sanitize(k * up))
 }
 
@@ -160,18 +163,12 @@ pub fn point_specular(q: &Query, vw: &View, mat: &Material, beta: f64) -> (f64, 
 /// for this luminaire at `tol` ([`auto::eval_tol`]; P the clipped polygon's projected solid angle), taken
 /// only where its fallback needs it.
 pub fn full_specular(q: &Query, v: DVec3, mat: &Material, table: &LtcTable, tol: f64) -> f64 {
-    cubature_ltc::specular_lazy(q, v, mat, table, cubature_ltc::DEFAULT, || {
-        let e = auto::eval_tol(q, tol);
-        let rel: Vec<DVec3> = q.clipped.iter().map(|x| *x - q.p).collect();
-        let g = super::geometry::projected_solid_angle(&rel, q.n);
-        if g > 0.0 && e > 0.0 { e / g } else { 0.0 }
-    })
+    cubature_ltc::specular_lazy(q, v, mat, table, cubature_ltc::DEFAULT, || cubature_ltc::mean_luminance_of(q, auto::eval_tol(q, tol)))
 }
 
 /// What [`luminance_scene`] found at one point.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Stats {
-    pub e: f64,
     pub specular: f64,
     pub point: usize,
     pub full: usize,
@@ -186,7 +183,7 @@ pub fn luminance_scene(lums: &[(&Luminaire, f64)], point: DVec3, normal: DVec3, 
     let (e, _) = auto::illuminance_scene_tol(lums, point, normal, tol);
     let rho = if mat.albedo.is_finite() { mat.albedo.clamp(0.0, 1.0) } else { 0.0 };
     let diffuse = rho * super::sanitize(e) / std::f64::consts::PI;
-    let mut st = Stats { e, ..Default::default() };
+    let mut st = Stats::default();
     let Some(vw) = view(super::geometry::unit_direction(normal).unwrap_or(DVec3::Z), eye - point, mat, table) else {
         return (diffuse, st);
     };

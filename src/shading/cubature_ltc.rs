@@ -266,14 +266,24 @@ pub fn mean_luminance(q: &Query) -> (f64, f64) {
 
 /// The mean luminance L̄ (cd/m²) and the irradiance E (lx) of the diffuse method `d`.
 pub fn mean_luminance_by(q: &Query, d: Diffuse) -> (f64, f64) {
-    let (e, g) = match d {
-        Diffuse::Cubature => cubature::eval_with_weight(q, cubature::Weighting::Eq10),
-        Diffuse::Adaptive => {
-            let v: Vec<DVec3> = q.clipped.iter().map(|x| *x - q.p).collect();
-            (cubature_adaptive::eval(q, cubature_adaptive::DEFAULT_LEVELS), geometry::projected_solid_angle(&v, q.n))
+    match d {
+        Diffuse::Cubature => {
+            let (e, g) = cubature::eval_with_weight(q, cubature::Weighting::Eq10);
+            (if g > 0.0 && e > 0.0 { e / g } else { 0.0 }, e)
         }
-    };
-    (if g > 0.0 && e > 0.0 { e / g } else { 0.0 }, e)
+        Diffuse::Adaptive => {
+            let e = cubature_adaptive::eval(q, cubature_adaptive::DEFAULT_LEVELS);
+            (mean_luminance_of(q, e), e)
+        }
+    }
+}
+
+/// L̄ = E / P (cd/m²) for an irradiance `e` of the query's clipped polygon, P its projected solid angle
+/// ([`geometry::projected_solid_angle`]); 0 where either is not positive.
+pub fn mean_luminance_of(q: &Query, e: f64) -> f64 {
+    let v: Vec<DVec3> = q.clipped.iter().map(|x| *x - q.p).collect();
+    let g = geometry::projected_solid_angle(&v, q.n);
+    if g > 0.0 && e > 0.0 { e / g } else { 0.0 }
 }
 
 /// The specular luminance of `cubature+ltc` (module comment), by `variant`.
