@@ -35,24 +35,21 @@ const AUTO_CULL: f32 = 2e-4;
 // The bound dimming·I_max·min(1, h/d)/d², d = |p − c| − R − ε, h = n·(c − p) + R·|n_⊥| + ε, with
 // I_max towards p's side of the light plane and R the circumradius (gauss_u.w)
 // (shading::auto::bound); 3e38 closer than R, 0 when the polygon is behind p's tangent plane.
-fn auto_bound(li: u32, p: vec3f, n: vec3f, dim: f32) -> f32 {
-    let nadir = lums[li].nadir.xyz;
-    let hp = dot(p - lums[li].pos.xyz, nadir);
+// nu is p's unit normal and hp = (p − luminous centre)·nadir, p's height over the light plane.
+// (|n_⊥| = √(1 − (n·nadir)²) for unit n and nadir.)
+fn auto_bound_at(li: u32, p: vec3f, nu: vec3f, hp: f32, dim: f32) -> f32 {
     var imax = max(lums[li].c0.w, lums[li].c90.w);
     if (hp > 0.0) {
         imax = lums[li].c0.w;
     } else if (hp < 0.0) {
         imax = lums[li].c90.w;
     }
-    if (!(imax > 0.0)) {
-        return 0.0;
-    }
     let c = lums[li].centroid.xyz;
     let r = lums[li].gauss_u.w;
     let eps = lums[li].centroid.w;
-    let nu = n / max(length(n), 1e-30);
-    let h = dot(nu, c - p) + r * length(nu - nadir * dot(nu, nadir)) + eps;
-    if (!(h > 0.0)) {
+    let nd = dot(nu, lums[li].nadir.xyz);
+    let h = dot(nu, c - p) + r * sqrt(max(1.0 - nd * nd, 0.0)) + eps;
+    if (!(imax > 0.0) || !(h > 0.0)) {
         return 0.0;
     }
     let dd = length(p - c) - r - eps;
@@ -62,17 +59,37 @@ fn auto_bound(li: u32, p: vec3f, n: vec3f, dim: f32) -> f32 {
     return dim * imax * min(1.0, h / dd) / (dd * dd);
 }
 
-// A luminaire's point estimate (dimming included) or −1 when culled against `sum`.
-fn auto_point(li: u32, p: vec3f, n: vec3f, sum: f32) -> f32 {
+// The same for any normal n.
+fn auto_bound(li: u32, p: vec3f, n: vec3f, dim: f32) -> f32 {
+    let nu = n / max(length(n), 1e-30);
+    return auto_bound_at(li, p, nu, dot(p - lums[li].pos.xyz, lums[li].nadir.xyz), dim);
+}
+
+// A luminaire's point estimate (dimming included) at p with unit normal nu, or −1 when culled
+// against `sum`: point.wgsl's method_illuminance with the normal's normalisation and the light-plane
+// height shared with the bound (the pre-pass runs it for every luminaire and pixel).
+fn auto_point(li: u32, p: vec3f, nu: vec3f, sum: f32) -> f32 {
     let dim = lums[li].pos.w;
     if (!(dim > 0.0)) {
         return -1.0;
     }
-    if (sum > 0.0 && auto_bound(li, p, n, dim) < AUTO_CULL * sum) {
+    let pos = lums[li].pos.xyz;
+    let nadir = lums[li].nadir.xyz;
+    let hp = dot(p - pos, nadir);
+    if (sum > 0.0 && auto_bound_at(li, p, nu, hp, dim) < AUTO_CULL * sum) {
         return -1.0;
     }
-    var r = 0u;
-    let e = dim * point_illuminance(li, p, n, &r);
+    // guard_point (common.wgsl) with hp
+    let eps = lums[li].centroid.w;
+    var g = p;
+    if (abs(hp) < eps) {
+        var side = 1.0;
+        if (hp < 0.0 || (hp == 0.0 && dot(nu, nadir) > 0.0)) {
+            side = -1.0;
+        }
+        g = p + nadir * (side * eps - hp);
+    }
+    let e = dim * point_light_at(li, g, nu, pos, 1.0);
     if (e > 0.0 && e < 3.0e38) {
         return e;
     }
@@ -181,19 +198,16 @@ const AUTO_CELLS: u32 = 17u; // shading::auto::CELLS
 // with one level, 4 with two; 5 is the clipped point's, chosen by the caller) for an allowed relative
 // error a (shading::auto::tier).
 fn auto_tier(li: u32, p: vec3f, a: f32) -> u32 {
+    // (no square root or logarithm: the bins by squares, the cell by the float exponent)
     let d = p - lums[li].centroid.xyz;
-    let dl = length(d);
-    let k = dl / lums[li].extra.z;
+    let d2 = dot(d, d);
     let h = dot(d, lums[li].nadir.xyz);
-    // elevation bins 0–20°, 20–50°, 50–90° by the sine (no asin): sin 20° = 0.34202, sin 50° = 0.76604
-    var se = 1.0;
-    if (dl > 0.0) {
-        se = abs(h) / dl;
-    }
+    // elevation bins 0–20°, 20–50°, 50–90° by the sine: sin² 20° = 0.11697778, sin² 50° = 0.58682409
+    // (d = 0 is the top bin)
     var b = 2u;
-    if (se < 0.34202014) {
+    if (h * h < 0.11697778 * d2) {
         b = 0u;
-    } else if (se < 0.76604444) {
+    } else if (h * h < 0.58682409 * d2) {
         b = 1u;
     }
     if (h < 0.0) {
@@ -208,11 +222,14 @@ fn auto_tier(li: u32, p: vec3f, a: f32) -> u32 {
     } else if (a >= 0.03) {
         t = 1u;
     }
-    // the distance cell (shading::auto::cell); closer than the grid: two levels
-    if (!(k >= AUTO_K0)) {
+    // the distance cell (shading::auto::cell) ⌊2·log₂(k/K0)⌋ = ⌊log₂ x⌋, x = (k/K0)² = d²/(K0·s)²,
+    // the exponent of x as an f32; closer than the grid (x < 1, or NaN): two levels
+    let ks = AUTO_K0 * lums[li].extra.z;
+    let x = d2 / (ks * ks);
+    if (!(x >= 1.0)) {
         return 4u;
     }
-    let cell = min(u32(floor(2.0 * log2(k / AUTO_K0))), AUTO_CELLS - 1u);
+    let cell = min((bitcast<u32>(x) >> 23u) - 127u, AUTO_CELLS - 1u);
     let w = (b * 4u + t) * 2u + cell / 10u;
     return min((lums[li].auto_t[w / 4u][w % 4u] >> (3u * (cell % 10u))) & 7u, 4u);
 }
@@ -249,6 +266,11 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
     let idx = u32(pix);
     let p = gbuf_pos[idx].xyz;
     let n = gbuf_nrm[idx].xyz;
+    let nl = length(n);
+    if (!(nl > 0.0)) {
+        return;
+    }
+    let nu = n / nl;
     let l0 = frame.lrange.x;
     let l1 = min(frame.lrange.y, l0 + AUTO_GROUP);
     // the pre-pass over every luminaire (the allowance needs the whole E), culling against the
@@ -256,7 +278,7 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
     var sum = 0.0;
     var lit = 0.0;
     for (var i = 0u; i < frame.size.z; i = i + 1u) {
-        let e = auto_point(i, p, n, sum);
+        let e = auto_point(i, p, nu, sum);
         if (i >= l0 && i < l1) {
             auto_e[lix * AUTO_GROUP + (i - l0)] = e;
         }
@@ -285,7 +307,7 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
         if (ei > 0.0) {
             a = allow / ei;
         } else {
-            b = auto_bound(i, p, n, dim);
+            b = auto_bound_at(i, p, nu, dot(p - lums[i].pos.xyz, lums[i].nadir.xyz), dim);
             a = allow / max(b, 1e-30);
         }
         var tier = auto_tier(i, p, a);

@@ -125,15 +125,19 @@ fn git_commit(root: &Path) -> String {
 }
 
 /// The methods of the bench: every method of [`Method::all`], `cubature-adaptive:0` and `:1`, and
-/// `auto:10` (a 10 % budget: the issue-6 goal compares `auto` with cubature's error, which is far
-/// above the default 1 %).
+/// `auto:10` and `auto:50` (budgets of 10 % and the largest, 50 %: the issue-6 goal compares `auto`
+/// with cubature's error, which is far above the default 1 %).
 pub fn bench_methods() -> Vec<Method> {
     let mut v = Method::all();
     v.push(Method::CubatureAdaptive { levels: 0 });
     v.push(Method::CubatureAdaptive { levels: 1 });
     v.push(Method::Auto { tol_permille: 100 });
+    v.push(Method::Auto { tol_permille: crate::shading::auto::MAX_PERMILLE });
     v
 }
+
+/// `auto` at the bench's tolerances (the rows of its tables and of the issue-6 goal).
+const AUTO_ROWS: [&str; 3] = ["auto", "auto:10", "auto:50"];
 
 /// The repository root: the current folder when it holds tests/data or public/scenes, else the
 /// crate's folder at build time.
@@ -1026,7 +1030,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
         (ma / mb, median(rs), median(ts), worst)
     };
     s += "| method | mean NRMSE / cubature's | median per-luminaire NRMSE ratio | worst per-luminaire ratio | CPU time / cubature's (median) |\n|---|---|---|---|---|\n";
-    for m in ["cubature-adaptive:0", "cubature-adaptive:1", "cubature-adaptive", "cubature-dotout", "auto", "auto:10", "point"] {
+    for m in ["cubature-adaptive:0", "cubature-adaptive:1", "cubature-adaptive", "cubature-dotout"].into_iter().chain(AUTO_ROWS).chain(["point"]) {
         if get(m, "near-field").is_empty() {
             continue;
         }
@@ -1057,7 +1061,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
         for (w, h) in sizes {
             let f = |m: &str| rows.iter().find(|r| r.case == room && r.method == m && r.width == w && r.height == h);
             let (Some(c), Some(p)) = (f("cubature"), f("point")) else { continue };
-            for m in ["point", "cubature", "cubature-adaptive:1", "cubature-adaptive", "auto", "auto:10"] {
+            for m in ["point", "cubature", "cubature-adaptive:1", "cubature-adaptive"].into_iter().chain(AUTO_ROWS) {
                 if let Some(r) = f(m) {
                     s += &format!("| {room} | {w}×{h} | `{m}` | {:.2} | {:.2} | {:.2} | {:.4} | {:.4} |\n", r.ms, r.ms / c.ms, r.ms / p.ms, r.nrmse, c.nrmse);
                 }
@@ -1069,7 +1073,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
         let f = |m: &str| rows.iter().find(|r| r.case == "office-24" && r.method == m);
         if let (Some(p), Some(c)) = (f("point"), f("cubature")) {
             s += &format!("\nGoal of issue 6 (`auto` at ≤ 1.5× the time of `point` with cubature's error, office-24 at {}×{}): ", p.width, p.height);
-            let parts: Vec<String> = ["auto", "auto:10"]
+            let parts: Vec<String> = AUTO_ROWS
                 .iter()
                 .filter_map(|m| f(m))
                 .map(|a| {
