@@ -19,7 +19,7 @@ use glam::DVec3;
 use serde_json::{Value, json};
 use std::collections::BTreeMap;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU8, Ordering};
 use wasm_bindgen::prelude::*;
 
 /// Frames a method accumulates in the page before it stops refining: 1 for the deterministic ones;
@@ -129,6 +129,8 @@ fn browser_instance() -> wgpu::Instance {
 /// the device is seen by every `App` made on it.
 #[wasm_bindgen]
 pub struct GpuDevice {
+    /// Whether the device has `timestamp-query` (requested where the adapter offers it).
+    timestamps: bool,
     instance: wgpu::Instance,
     adapter: wgpu::Adapter,
     device: wgpu::Device,
@@ -165,7 +167,8 @@ impl GpuDevice {
         let (device, queue) = adapter
             .request_device(&wgpu::DeviceDescriptor {
                 label: Some("polylight"),
-                required_features: wgpu::Features::empty(),
+                // timestamp queries where the adapter has them: the stats line's GPU time (issue 5)
+                required_features: adapter.features() & wgpu::Features::TIMESTAMP_QUERY,
                 required_limits: wgpu::Limits::default().using_resolution(adapter.limits()),
                 ..Default::default()
             })
@@ -174,7 +177,79 @@ impl GpuDevice {
         let lost = Arc::new(AtomicBool::new(false));
         let flag = lost.clone();
         device.set_device_lost_callback(move |_reason, _msg| flag.store(true, Ordering::Relaxed));
-        Ok(GpuDevice { instance, adapter, device, queue, lost })
+        let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
+        Ok(GpuDevice { timestamps, instance, adapter, device, queue, lost })
+    }
+}
+
+/// The GPU time of the illuminance passes, for the stats line ("frame time (GPU timestamp where
+/// available)", issue 5): the renderer's pass timer ([`Renderer::set_pass_timer`]: query 0 at the
+/// start of a frame's first illuminance pass, query 1 at the end of its last) around one
+/// `accumulate`, resolved into a buffer and read back without blocking — the page never waits for
+/// it; `render` reports the last reading that has arrived. One reading in flight at a time.
+struct PassTimer {
+    set: wgpu::QuerySet,
+    resolve: wgpu::Buffer,
+    read: wgpu::Buffer,
+    /// [`TIMER_IDLE`], [`TIMER_MAPPING`], or [`TIMER_MAPPED`] / [`TIMER_FAILED`] (set by the map
+    /// callback; failed: a lost device, no more readings).
+    state: Arc<AtomicU8>,
+    last_ms: Option<f64>,
+}
+
+const TIMER_IDLE: u8 = 0;
+const TIMER_MAPPING: u8 = 1;
+const TIMER_MAPPED: u8 = 2;
+const TIMER_FAILED: u8 = 3;
+
+impl PassTimer {
+    fn new(device: &wgpu::Device) -> PassTimer {
+        let set = device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("stats line pass timer"), ty: wgpu::QueryType::Timestamp, count: 2 });
+        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("stats line timestamps (resolved)"),
+            size: 16,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let read = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("stats line timestamps (read back)"),
+            size: 16,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        PassTimer { set, resolve, read, state: Arc::new(AtomicU8::new(TIMER_IDLE)), last_ms: None }
+    }
+
+    /// Takes a reading that has arrived: (end − start) ticks × the queue's period, in ms (none for a
+    /// pair out of order, as a timer reset gives).
+    fn collect(&mut self, queue: &wgpu::Queue) {
+        if self.state.load(Ordering::Acquire) != TIMER_MAPPED {
+            return;
+        }
+        let ticks: Option<[u64; 2]> = self.read.slice(..).get_mapped_range().ok().map(|data| {
+            let v: &[u64] = bytemuck::cast_slice(&data);
+            [v[0], v[1]]
+        });
+        self.read.unmap();
+        self.state.store(TIMER_IDLE, Ordering::Release);
+        if let Some([t0, t1]) = ticks
+            && t1 > t0
+        {
+            self.last_ms = Some((t1 - t0) as f64 * queue.get_timestamp_period() as f64 * 1e-6);
+        }
+    }
+
+    /// Resolves the queries the frame's passes wrote and starts reading them back.
+    fn request(&self, device: &wgpu::Device, queue: &wgpu::Queue) {
+        let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("stats line timestamps") });
+        enc.resolve_query_set(&self.set, 0..2, &self.resolve, 0);
+        enc.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 16);
+        queue.submit([enc.finish()]);
+        self.state.store(TIMER_MAPPING, Ordering::Release);
+        let state = self.state.clone();
+        self.read.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+            state.store(if r.is_ok() { TIMER_MAPPED } else { TIMER_FAILED }, Ordering::Release);
+        });
     }
 }
 
@@ -196,6 +271,8 @@ pub struct App {
     exposure_stops: f64,
     lux_scale: f32,
     diff_scale: f32,
+    /// `None` without `timestamp-query`.
+    timer: Option<PassTimer>,
 }
 
 const EMPTY_SCENE: &str = r#"{"room": {"size": [6, 4, 2.8]}}"#;
@@ -502,8 +579,10 @@ impl App {
     /// Renders one frame into the canvas: the method's illuminance (one more frame for progressive
     /// methods, up to [`progressive_cap`]; deterministic ones are computed once per change), one more
     /// reference frame when the view needs it, then the display pass. Returns `{"frames",
-    /// "reference_frames", "accumulating", "cpu_ms"}`; `accumulating` is true while more frames would
-    /// refine the picture.
+    /// "reference_frames", "accumulating", "cpu_ms", "gpu_ms"}`; `accumulating` is true while more
+    /// frames would refine the picture; `gpu_ms` is the GPU time of the illuminance passes of the
+    /// last timed frame (timestamp queries, [`PassTimer`]), `null` without `timestamp-query` or
+    /// until a first reading has come back.
     pub fn render(&mut self) -> Result<String, JsError> {
         let t0 = now_ms();
         let need_ref = self.view == "difference" || self.view == "split";
@@ -518,8 +597,20 @@ impl App {
         // progressive methods refine up to a cap (then the page idles: no GPU work for a still picture)
         let cap = progressive_cap(self.scene.method);
         let (f0, r0) = self.renderer.frames();
+        if let Some(t) = self.timer.as_mut() {
+            t.collect(self.renderer.queue());
+        }
         if f0 < cap {
-            self.renderer.accumulate(1).map_err(js_err)?;
+            // the pass timer around this accumulate only (not the reference's), when no reading is in flight
+            let timed = self.timer.as_ref().filter(|t| t.state.load(Ordering::Acquire) == TIMER_IDLE).map(|t| t.set.clone());
+            let is_timed = timed.is_some();
+            self.renderer.set_pass_timer(timed);
+            let done = self.renderer.accumulate(1);
+            self.renderer.set_pass_timer(None);
+            done.map_err(js_err)?;
+            if let (true, Some(t)) = (is_timed, self.timer.as_ref()) {
+                t.request(self.renderer.device(), self.renderer.queue());
+            }
         }
         if need_ref && r0 < progressive_cap(Method::Reference) {
             self.renderer.accumulate_reference(1).map_err(js_err)?;
@@ -528,7 +619,7 @@ impl App {
             wgpu::CurrentSurfaceTexture::Success(t) | wgpu::CurrentSurfaceTexture::Suboptimal(t) => t,
             _ => {
                 self.gpu.surface.configure(self.renderer.device(), &self.gpu.config);
-                return Ok(json!({ "frames": 0, "reference_frames": 0, "accumulating": true, "cpu_ms": 0.0, "gpu_ms": null }).to_string());
+                return Ok(json!({ "frames": 0, "reference_frames": 0, "accumulating": true, "cpu_ms": 0.0, "gpu_ms": self.gpu_ms() }).to_string());
             }
         };
         let target = frame.texture.create_view(&Default::default());
@@ -550,8 +641,25 @@ impl App {
         let (frames, ref_frames) = self.renderer.frames();
         let accumulating = frames < cap || (need_ref && ref_frames < progressive_cap(Method::Reference));
         Ok(json!({ "frames": frames, "reference_frames": ref_frames, "accumulating": accumulating,
-                   "cpu_ms": now_ms() - t0, "gpu_ms": null })
+                   "cpu_ms": now_ms() - t0, "gpu_ms": self.gpu_ms() })
         .to_string())
+    }
+
+    /// The GPU time (ms) of the illuminance passes of the last timed frame whose reading has come
+    /// back ([`PassTimer`]), taking one that has arrived since `render`; `undefined` without
+    /// `timestamp-query` or before the first reading.
+    #[wasm_bindgen(js_name = gpuMs)]
+    pub fn gpu_ms_now(&mut self) -> Option<f64> {
+        if let Some(t) = self.timer.as_mut() {
+            t.collect(self.renderer.queue());
+        }
+        self.gpu_ms()
+    }
+
+    /// True while a frame's timestamps are being read back (the page asks [`App::gpu_ms_now`] again).
+    #[wasm_bindgen(js_name = gpuMsPending)]
+    pub fn gpu_ms_pending(&self) -> bool {
+        self.timer.as_ref().is_some_and(|t| t.state.load(Ordering::Acquire) == TIMER_MAPPING)
     }
 
     /// A Promise resolved when the GPU has finished all work submitted so far (the page times
@@ -780,11 +888,16 @@ impl App {
             exposure_stops: 0.0,
             lux_scale: 0.0,
             diff_scale: 0.1,
+            timer: gpu.timestamps.then(|| PassTimer::new(&gpu.device)),
         })
     }
 }
 
 impl App {
+    fn gpu_ms(&self) -> Option<f64> {
+        self.timer.as_ref().and_then(|t| t.last_ms)
+    }
+
     /// Validates `v` as a scene against the library and makes it current (renderer included).
     fn replace_scene(&mut self, v: Value) -> Result<(), String> {
         let lib = &self.library;

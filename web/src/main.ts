@@ -855,13 +855,23 @@ function showLegend(): void {
 }
 const diffScale = 0.1;
 
+let statsRecheck = false;
 function showStats(): void {
   if (!app || !lastStats) return;
   showLegend();
   if (wpResult) drawOverlay();
   const s = scene();
   const acc = lastStats.frames > 1 ? ` · ${lastStats.frames} frames` : '';
-  $('stats').textContent = `${gpuMs.toFixed(1)} ms/frame · ${canvas.width}×${canvas.height} · ${s.method}${acc} · ${s.luminaires.length} luminaires · ${adapterText}`;
+  // frame time: submit to onSubmittedWorkDone; the shading passes' GPU time where the device has
+  // timestamp queries (render's gpu_ms, the last timed frame)
+  const shadingMs = app.gpuMs();
+  const shading = shadingMs !== undefined ? ` (shading ${shadingMs.toFixed(1)} ms GPU timestamps)` : '';
+  // the reading of the frame just done may come back after it: show it when it does
+  if (app.gpuMsPending() && !statsRecheck) {
+    statsRecheck = true;
+    setTimeout(() => { statsRecheck = false; showStats(); }, 50);
+  }
+  $('stats').textContent = `${gpuMs.toFixed(1)} ms/frame${shading} · ${canvas.width}×${canvas.height} · ${s.method}${acc} · ${s.luminaires.length} luminaires · ${adapterText}`;
 }
 
 let recovering = false;

@@ -56,6 +56,22 @@ test('page loads without console errors, gets a WebGPU adapter and draws the fir
   assert.equal(await page.locator('[role=alert]').isHidden(), true);
   assert.ok((await libCount(page)) >= 3, 'built-in luminaires missing from the library');
   await settle(page);
+  // the stats line's GPU time: timestamp queries where the adapter has them (it reads back after the frame)
+  const t = await page.evaluate(async () => {
+    const a = await navigator.gpu.requestAdapter();
+    const app = window.polylight.app();
+    for (let i = 0; i < 100 && app.gpuMsPending(); i++) await new Promise((r) => setTimeout(r, 50));
+    await new Promise((r) => setTimeout(r, 200));
+    return { has: a.features.has('timestamp-query'), ms: app.gpuMs() ?? null, stats: document.getElementById('stats').textContent };
+  });
+  if (t.has) {
+    assert.ok(Number.isFinite(t.ms) && t.ms > 0, `timestamp-query offered but no GPU time: ${t.ms}`);
+    assert.match(t.stats, /shading [0-9.]+ ms GPU timestamps/);
+  } else {
+    assert.equal(t.ms, null);
+    assert.doesNotMatch(t.stats, /GPU timestamps/);
+  }
+  console.log(`timestamp-query ${t.has}; stats "${t.stats}"`);
   assert.deepEqual(errors, []);
   await context.close();
 });
