@@ -241,12 +241,37 @@ fn reference(lums: &[(&Luminaire, f64)], pts: &[(DVec3, DVec3)]) -> Vec<f64> {
     pts.iter().map(|(p, n)| lums.iter().map(|(l, d)| d * shading::illuminance(Method::Reference, l, *p, *n)).sum()).collect()
 }
 
-/// A CPU case over point sets: one row per method.
+/// Rounds of [`cpu_case`]'s timing.
+const CPU_ROUNDS: usize = 5;
+
+/// A CPU case over point sets: one row per method. With `min_s` > 0 the methods are timed in
+/// [`CPU_ROUNDS`] interleaved rounds of ≥ `min_s`/rounds each, and a method's time per pass is that
+/// of its fastest round: load from elsewhere on a shared machine only ever slows a round, and in
+/// rounds it falls on every method alike (timed one after the other, a burst of load fell on one
+/// method's whole time: `cubature-adaptive:1`'s ratio to `cubature` moved from 1.44–1.51 to 1.75
+/// between two benches of the same code). `reference` is timed by one pass.
 fn cpu_case(cx: &mut Ctx, methods: &[Method], name: &str, case: &str, lums: &[(&Luminaire, f64)], pts: &[(DVec3, DVec3)], min_s: f64) -> Vec<(Method, Vec<f64>)> {
     let refs = reference(lums, pts);
+    let rounds = if min_s > 0.0 { CPU_ROUNDS } else { 1 };
+    let mut timed: Vec<(Vec<f64>, f64)> = Vec::new();
+    for round in 0..rounds {
+        for (i, m) in methods.iter().enumerate() {
+            if *m == Method::Reference {
+                if round == 0 {
+                    timed.push((refs.clone(), timed_eval(*m, lums, pts, 0.0).1));
+                }
+                continue;
+            }
+            let (v, t) = timed_eval(*m, lums, pts, min_s / rounds as f64);
+            if round == 0 {
+                timed.push((v, t));
+            } else {
+                timed[i].1 = timed[i].1.min(t);
+            }
+        }
+    }
     let mut out = Vec::new();
-    for m in methods {
-        let (v, t) = if *m == Method::Reference { (refs.clone(), timed_eval(*m, lums, pts, 0.0).1) } else { timed_eval(*m, lums, pts, min_s) };
+    for (m, (v, t)) in methods.iter().zip(timed) {
         let bad = v.iter().filter(|x| !(x.is_finite() && **x >= 0.0)).count();
         if bad > 0 {
             cx.notes.push(format!("{case} {name}: {} gave {bad} non-finite or negative values", m.label()));
@@ -1005,7 +1030,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
     s += "- `work-plane`: per luminaire, 2 m above a 4 m × 4 m work plane; `eavg_rel` = |Eavg − Eavg_ref| / Eavg_ref.\n";
     s += "- GPU sizes, frames: as the command says (defaults 1280×720 and 1920×1080, 10 timed frames with timestamps, 30 without; `office-24` at the first size only; the GPU `reference` (one frame) in `office` at the first size only).\n";
     s += "- `office`: the standard room `public/scenes/office.json` on the GPU; `office-24`: the same room with 24 luminaires (6 × 4 grid). Accuracy at sampled pixels against the CPU `reference` at the pixels' world points; `ms` = GPU time of the illuminance pass per frame (`timer`: `timestamp` = timestamp queries, median of the timed frames; `wall` = median submit-to-done wall time over 30 frames after warm-up).\n";
-    s += "- CPU rows (`device` = cpu): `width` × `height` = the number of points evaluated, `ms` = wall time of one pass over them, `timer` = wall, `evals_per_s` = luminaire-point evaluations per second; `points` (every row) = the lit points or sampled pixels (E_ref > 1 % of the case's largest) that the errors are over.\n";
+    s += "- CPU rows (`device` = cpu): `width` × `height` = the number of points evaluated, `ms` = wall time of one pass over them (`near-field`: the methods timed in 5 interleaved rounds, each method's fastest round), `timer` = wall, `evals_per_s` = luminaire-point evaluations per second; `points` (every row) = the lit points or sampled pixels (E_ref > 1 % of the case's largest) that the errors are over.\n";
     s += "- `near-field-glossy` (issue 7): per luminaire, near-field points seen by an eye — the mirror view of the direction to the polygon's closest point, and 30°, 70°, 88° from the normal on its side — on glossy materials (perceptual roughness 0.1, 0.3, 0.6; F₀ 0.04; albedo 0.5); the luminance towards the eye (cd/m²) of `cubature+ltc` and the diffuse-only ρE/π of `cubature` and `cubature-adaptive` against `specular-reference` converged on the CPU (src/bench/glossy.rs). `near-field-specular`: the specular term alone (albedo 0). `evals_per_s` = luminance evaluations per second.\n";
     s += "- `office-glossy`: `public/scenes/office_glossy.json` on the GPU (`office-glossy-24`: the same room with 24 luminaires, first size only): per pixel luminance towards the camera of `point`, `cubature` (ρE/π) and `cubature+ltc` against `specular-reference` accumulated on the GPU; the `specular-reference` row's errors are its own estimated MC noise.\n";
     s += "- `nrmse` = √(Σ(E − E_ref)²/Σ E_ref²); `mean_rel`, `max_rel` over the lit points (E_ref > 1 % of the case's largest); the glossy cases the same with luminance for E.\n\n";
