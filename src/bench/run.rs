@@ -377,18 +377,36 @@ fn timed_frame(r: &mut Renderer, qs: Option<&Timer>) -> Result<f64, String> {
 /// from scratch; timestamp queries when the device has them, else submit-to-done wall time. Returns
 /// (median ms, timer name).
 fn gpu_time(r: &mut Renderer, m: Method, qs: Option<&Timer>, warm: u32, frames: u32) -> Result<(f64, &'static str), String> {
-    r.set_method(m);
-    let mut times = Vec::new();
-    for f in 0..warm + frames {
-        r.reset();
-        let ms = timed_frame(r, qs)?;
-        if f >= warm {
-            times.push(ms);
+    Ok((gpu_times(r, &[m], qs, warm, frames)?[0], timer_name(qs)))
+}
+
+fn timer_name(qs: Option<&Timer>) -> &'static str {
+    if qs.is_some() { "timestamp" } else { "wall" }
+}
+
+/// Times the illuminance passes of `methods` in `frames` interleaved rounds — each round one frame of
+/// every method, recomputed from scratch — after `warm` warm-up frames of each; a method's time is
+/// the median of its rounds (ms). Interleaved, load from elsewhere on a shared machine (a software
+/// adapter runs on its CPUs) falls on every method alike: timed one after the other, the office-24
+/// ratio `auto:50` / `point` read 1.47 and 2.00 in two benches of the same code, `point`'s own time
+/// 81 and 43 ms.
+fn gpu_times(r: &mut Renderer, methods: &[Method], qs: Option<&Timer>, warm: u32, frames: u32) -> Result<Vec<f64>, String> {
+    for m in methods {
+        r.set_method(*m);
+        for _ in 0..warm {
+            r.reset();
+            timed_frame(r, qs)?;
         }
     }
-    times.sort_by(|a, b| a.partial_cmp(b).unwrap());
-    let timer = if qs.is_some() { "timestamp" } else { "wall" };
-    Ok((times[times.len() / 2], timer))
+    let mut times = vec![Vec::new(); methods.len()];
+    for _ in 0..frames.max(1) {
+        for (i, m) in methods.iter().enumerate() {
+            r.set_method(*m);
+            r.reset();
+            times[i].push(timed_frame(r, qs)?);
+        }
+    }
+    Ok(times.into_iter().map(median).collect())
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -453,16 +471,22 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: 
             }
             r.resize(w, h)?;
             r.set_scene(&room.scene)?;
+            // every method but the GPU reference in interleaved rounds; the reference (one converged
+            // estimate per frame, ~100× cubature's cost) at the first size only, on one frame
+            let heavy = |m: &Method| matches!(m, Method::Reference);
+            let light: Vec<Method> = methods.iter().copied().filter(|m| !heavy(m)).collect();
+            let frames = if quick { 1 } else { frames_opt.unwrap_or(if has_ts { 10 } else { 30 }) };
+            let mut light_ms = gpu_times(&mut r, &light, qs.as_ref(), if quick { 0 } else { 1 }, frames)?.into_iter();
             for (mi, m) in methods.iter().enumerate() {
-                // the GPU reference (one converged estimate per frame, ~100× cubature's cost) is timed
-                // at the first size only, on one frame
-                let heavy = matches!(m, Method::Reference);
-                if heavy && (si > 0 || room.name != "office") {
-                    continue;
-                }
-                let frames = if heavy || quick { 1 } else { frames_opt.unwrap_or(if has_ts { 10 } else { 30 }) };
-                let warm = if quick || heavy { 0 } else { 1 };
-                let (ms, timer) = gpu_time(&mut r, *m, qs.as_ref(), warm, frames)?;
+                let ms = if heavy(m) {
+                    if si > 0 || room.name != "office" {
+                        continue;
+                    }
+                    gpu_time(&mut r, *m, qs.as_ref(), 0, 1)?.0
+                } else {
+                    light_ms.next().ok_or("bench: a method without a time")?
+                };
+                let timer = timer_name(qs.as_ref());
                 log(&format!("{} {w}x{h} {:20} {ms:9.2} ms ({timer})", room.name, m.label()));
                 let (e, eps) = acc[mi];
                 cx.row(m, &room.name, &room.name, (w, h), ms, timer, eps, e, "gpu", 0.0);
@@ -634,10 +658,10 @@ fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRo
             }
             r.resize(w, h)?;
             r.set_scene(&room.scene)?;
+            let frames = if quick { 1 } else { frames_opt.unwrap_or(if qs.is_some() { 10 } else { 30 }) };
+            let all_ms = gpu_times(r, &GLOSSY_GPU_METHODS, qs, if quick { 0 } else { 1 }, frames)?;
             for (mi, m) in GLOSSY_GPU_METHODS.iter().enumerate() {
-                let frames = if quick { 1 } else { frames_opt.unwrap_or(if qs.is_some() { 10 } else { 30 }) };
-                let warm = if quick { 0 } else { 1 };
-                let (ms, timer) = gpu_time(r, *m, qs, warm, frames)?;
+                let (ms, timer) = (all_ms[mi], timer_name(qs));
                 log(&format!("{} {w}x{h} {:20} {ms:9.2} ms ({timer})", room.name, m.label()));
                 cx.row(m, &room.name, &room.name, (w, h), ms, timer, eps[mi], errs[mi], "gpu", 0.0);
             }
@@ -1029,7 +1053,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
     s += "- `light-plane`: per luminaire, points on the light plane, 1e-7 m, 1e-5 m and 1 mm off it on both sides, with normals facing it, in it (the horizon) and 1° past it.\n";
     s += "- `work-plane`: per luminaire, 2 m above a 4 m × 4 m work plane; `eavg_rel` = |Eavg − Eavg_ref| / Eavg_ref.\n";
     s += "- GPU sizes, frames: as the command says (defaults 1280×720 and 1920×1080, 10 timed frames with timestamps, 30 without; `office-24` at the first size only; the GPU `reference` (one frame) in `office` at the first size only).\n";
-    s += "- `office`: the standard room `public/scenes/office.json` on the GPU; `office-24`: the same room with 24 luminaires (6 × 4 grid). Accuracy at sampled pixels against the CPU `reference` at the pixels' world points; `ms` = GPU time of the illuminance pass per frame (`timer`: `timestamp` = timestamp queries, median of the timed frames; `wall` = median submit-to-done wall time over 30 frames after warm-up).\n";
+    s += "- `office`: the standard room `public/scenes/office.json` on the GPU; `office-24`: the same room with 24 luminaires (6 × 4 grid). Accuracy at sampled pixels against the CPU `reference` at the pixels' world points; `ms` = GPU time of the illuminance pass per frame (`timer`: `timestamp` = timestamp queries, median of the timed frames; `wall` = median submit-to-done wall time over 30 frames after warm-up; the methods of a room and size interleaved frame by frame, so that load from elsewhere on the machine falls on all alike).\n";
     s += "- CPU rows (`device` = cpu): `width` × `height` = the number of points evaluated, `ms` = wall time of one pass over them (`near-field`: the methods timed in 5 interleaved rounds, each method's fastest round), `timer` = wall, `evals_per_s` = luminaire-point evaluations per second; `points` (every row) = the lit points or sampled pixels (E_ref > 1 % of the case's largest) that the errors are over.\n";
     s += "- `near-field-glossy` (issue 7): per luminaire, near-field points seen by an eye — the mirror view of the direction to the polygon's closest point, and 30°, 70°, 88° from the normal on its side — on glossy materials (perceptual roughness 0.1, 0.3, 0.6; F₀ 0.04; albedo 0.5); the luminance towards the eye (cd/m²) of `cubature+ltc` and the diffuse-only ρE/π of `cubature` and `cubature-adaptive` against `specular-reference` converged on the CPU (src/bench/glossy.rs). `near-field-specular`: the specular term alone (albedo 0). `evals_per_s` = luminance evaluations per second.\n";
     s += "- `office-glossy`: `public/scenes/office_glossy.json` on the GPU (`office-glossy-24`: the same room with 24 luminaires, first size only): per pixel luminance towards the camera of `point`, `cubature` (ρE/π) and `cubature+ltc` against `specular-reference` accumulated on the GPU; the `specular-reference` row's errors are its own estimated MC noise.\n";
