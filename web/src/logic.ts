@@ -161,6 +161,27 @@ export function clamp(v: number, lo: number, hi: number): number {
   return Math.min(hi, Math.max(lo, v));
 }
 
+/**
+ * Where `n` luminaires dropped at once at (x, y) go in a room of `size` (metres): a block of
+ * ⌈√n⌉ columns, 0.5 m apart (less in a room too small for the block), centred on the drop point and
+ * moved as a whole to lie at least `margin` inside the walls — so that none coincide, not even at a
+ * wall (there, one by one clamped to the wall, they landed on the same spot). Index k in drop order.
+ */
+export function dropPositions(n: number, x: number, y: number, size: [number, number, number], margin = 0.05): [number, number][] {
+  const count = Math.max(0, Math.floor(n));
+  if (count === 0) return [];
+  const cols = Math.ceil(Math.sqrt(count));
+  const rows = Math.ceil(count / cols);
+  const room = (d: number) => Math.max(d - 2 * margin, 0);
+  const sp = Math.min(0.5, cols > 1 ? room(size[0]) / (cols - 1) : Infinity, rows > 1 ? room(size[1]) / (rows - 1) : Infinity);
+  const place = (c: number, span: number, d: number) => clamp(c - span / 2, margin, Math.max(margin, d - margin - span));
+  const x0 = place(x, (cols - 1) * sp, size[0]);
+  const y0 = place(y, (rows - 1) * sp, size[1]);
+  const out: [number, number][] = [];
+  for (let k = 0; k < count; k++) out.push([x0 + (k % cols) * sp, y0 + Math.floor(k / cols) * sp]);
+  return out;
+}
+
 export function wrapDeg(v: number): number {
   return ((v % 360) + 360) % 360;
 }

@@ -3,7 +3,7 @@
 import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
   isPhotometryFile, isGlossyMethod, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
-  sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel,
+  sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel, dropPositions,
   type Orbit,
 } from './logic.ts';
 import * as store from './store.ts';
@@ -159,6 +159,7 @@ function sameBytes(a: Uint8Array, b: Uint8Array): boolean {
 
 async function addFiles(files: File[], at: { x: number; y: number } | null): Promise<void> {
   let k = 0;
+  let spots: [number, number][] | null = null;
   // every bad file's message, one per line, in the one alert (a good file after it does not hide it)
   const errors: string[] = [];
   clearAlert();
@@ -167,16 +168,18 @@ async function addFiles(files: File[], at: { x: number; y: number } | null): Pro
     const name = addToLibrary(f.name, bytes, false, errors);
     if (!name) continue;
     selectedLib = name;
-    const s = scene();
-    let x = s.room.size[0] / 2;
-    let y = s.room.size[1] / 2;
-    if (at) {
-      const hit = pickAt(at.x, at.y);
-      if (hit) [x, y] = [hit.point[0], hit.point[1]];
+    if (!spots) {
+      // the drop point (the room's centre without one); several files: a block around it (logic.ts)
+      const s = scene();
+      let x = s.room.size[0] / 2;
+      let y = s.room.size[1] / 2;
+      if (at) {
+        const hit = pickAt(at.x, at.y);
+        if (hit) [x, y] = [hit.point[0], hit.point[1]];
+      }
+      spots = dropPositions(files.length, x, y, s.room.size);
     }
-    // several files dropped at once: spread along x so they do not coincide
-    x = clamp(x + 0.3 * k, 0.05, s.room.size[0] - 0.05);
-    y = clamp(y, 0.05, s.room.size[1] - 0.05);
+    const [x, y] = spots[Math.min(k, spots.length - 1)] ?? [scene().room.size[0] / 2, scene().room.size[1] / 2];
     place(name, x, y);
     k++;
   }

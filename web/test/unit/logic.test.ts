@@ -2,7 +2,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   isPhotometryFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
-  sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod,
+  sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions,
 } from '../../src/logic.ts';
 
 test('the glossy methods need the LTC table', () => {
@@ -135,4 +135,25 @@ test('progressive resolution: level sizes, the first frame, the refinement', asy
   assert.equal(nextLevel(full, 5, 1e-6, 4, 60, 1000), 4);
   assert.equal(nextLevel(full, 4, 1e-6, 4, 60, 1000), -1);
   assert.equal(nextLevel(full, 0, 1e-6, undefined, 60, 1000), -1);
+});
+
+test('files dropped together at a wall are spread inside the room, none on another', () => {
+  const size: [number, number, number] = [6, 4, 2.8];
+  for (const [x, y] of [[3, 2], [0, 0], [6, 4], [5.99, 2], [-1, 9]] as [number, number][]) {
+    for (const n of [1, 2, 3, 5, 9]) {
+      const p = dropPositions(n, x, y, size);
+      assert.equal(p.length, n);
+      for (const [px, py] of p) {
+        assert.ok(px >= 0.05 - 1e-9 && px <= 5.95 + 1e-9 && py >= 0.05 - 1e-9 && py <= 3.95 + 1e-9, `${n} at ${x},${y}: ${px},${py}`);
+      }
+      p.forEach(([ax, ay], i) => p.forEach(([bx, by], j) => {
+        if (j > i) assert.ok(Math.hypot(ax - bx, ay - by) > 0.2, `${n} at ${x},${y}: ${i} and ${j} coincide`);
+      }));
+    }
+  }
+  // one file lands where it was dropped
+  assert.deepEqual(dropPositions(1, 2.5, 1.5, size), [[2.5, 1.5]]);
+  // a tiny room still gets distinct spots
+  const [[t0x, t0y], [t1x, t1y]] = dropPositions(4, 0.3, 0.3, [0.6, 0.6, 2]) as [[number, number], [number, number]];
+  assert.ok(Math.hypot(t0x - t1x, t0y - t1y) > 0.1);
 });
