@@ -66,8 +66,9 @@ fn auto_bound(li: u32, p: vec3f, n: vec3f, dim: f32) -> f32 {
 }
 
 // A luminaire's point estimate (dimming included) at p with unit normal nu, or −1 when culled
-// against `sum`: point.wgsl's method_illuminance with the normal's normalisation and the light-plane
-// height shared with the bound (the pre-pass runs it for every luminaire and pixel).
+// against `sum`: point.wgsl's method_illuminance with the normal normalised by the caller and p's
+// height over the light plane shared by the bound and the guard (the pre-pass runs it for every
+// luminaire and pixel).
 fn auto_point(li: u32, p: vec3f, nu: vec3f, sum: f32) -> f32 {
     let dim = lums[li].pos.w;
     if (!(dim > 0.0)) {
@@ -79,17 +80,8 @@ fn auto_point(li: u32, p: vec3f, nu: vec3f, sum: f32) -> f32 {
     if (sum > 0.0 && auto_bound_at(li, p, nu, hp, dim) < AUTO_CULL * sum) {
         return -1.0;
     }
-    // guard_point (common.wgsl) with hp
-    let eps = lums[li].centroid.w;
-    var g = p;
-    if (abs(hp) < eps) {
-        var side = 1.0;
-        if (hp < 0.0 || (hp == 0.0 && dot(nu, nadir) > 0.0)) {
-            side = -1.0;
-        }
-        g = p + nadir * (side * eps - hp);
-    }
-    let e = dim * point_light_at(li, g, nu, pos, 1.0);
+    let g = guard_point_at(li, p, nu, hp);
+    let e = dim * point_light_at(li, g.xyz, nu, pos, 1.0);
     if (e > 0.0 && e < 3.0e38) {
         return e;
     }

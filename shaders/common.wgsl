@@ -151,9 +151,13 @@ var<private> clip: array<vec3f, 34>;
 // The light-plane guard (shading::guard_point): p moved along the nadir so that |h| ≥ ε; a point
 // exactly on the plane goes to the side its normal faces the plane from. Returns (p', h'); n unit.
 fn guard_point(li: u32, point: vec3f, n: vec3f) -> vec4f {
+    return guard_point_at(li, point, n, dot(point - lums[li].pos.xyz, lums[li].nadir.xyz));
+}
+
+// The same with the point's height h = (point − luminous centre)·nadir over the light plane given.
+fn guard_point_at(li: u32, point: vec3f, n: vec3f, h: f32) -> vec4f {
     let nadir = lums[li].nadir.xyz;
     let eps = lums[li].centroid.w;
-    let h = dot(point - lums[li].pos.xyz, nadir);
     if (abs(h) >= eps) {
         return vec4f(point, h);
     }

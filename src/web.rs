@@ -188,9 +188,7 @@ impl GpuDevice {
 /// `accumulate`, resolved into a buffer and read back without blocking — the page never waits for
 /// it; `render` reports the last reading that has arrived. One reading in flight at a time.
 struct PassTimer {
-    set: wgpu::QuerySet,
-    resolve: wgpu::Buffer,
-    read: wgpu::Buffer,
+    ts: crate::gpu::PassTimestamps,
     /// [`TIMER_IDLE`], [`TIMER_MAPPING`], or [`TIMER_MAPPED`] / [`TIMER_FAILED`] (set by the map
     /// callback; failed: a lost device, no more readings).
     state: Arc<AtomicU8>,
@@ -204,50 +202,27 @@ const TIMER_FAILED: u8 = 3;
 
 impl PassTimer {
     fn new(device: &wgpu::Device) -> PassTimer {
-        let set = device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("stats line pass timer"), ty: wgpu::QueryType::Timestamp, count: 2 });
-        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("stats line timestamps (resolved)"),
-            size: 16,
-            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
-            mapped_at_creation: false,
-        });
-        let read = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("stats line timestamps (read back)"),
-            size: 16,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        PassTimer { set, resolve, read, state: Arc::new(AtomicU8::new(TIMER_IDLE)), last_ms: None }
+        PassTimer { ts: crate::gpu::PassTimestamps::new(device), state: Arc::new(AtomicU8::new(TIMER_IDLE)), last_ms: None }
     }
 
-    /// Takes a reading that has arrived: (end − start) ticks × the queue's period, in ms (none for a
-    /// pair out of order, as a timer reset gives).
+    /// Takes a reading that has arrived (none for a pair out of order, as a timer reset gives).
     fn collect(&mut self, queue: &wgpu::Queue) {
         if self.state.load(Ordering::Acquire) != TIMER_MAPPED {
             return;
         }
-        let ticks: Option<[u64; 2]> = self.read.slice(..).get_mapped_range().ok().map(|data| {
-            let v: &[u64] = bytemuck::cast_slice(&data);
-            [v[0], v[1]]
-        });
-        self.read.unmap();
+        let ms = self.ts.mapped_ms(queue);
         self.state.store(TIMER_IDLE, Ordering::Release);
-        if let Some([t0, t1]) = ticks
-            && t1 > t0
-        {
-            self.last_ms = Some((t1 - t0) as f64 * queue.get_timestamp_period() as f64 * 1e-6);
+        if ms.is_some() {
+            self.last_ms = ms;
         }
     }
 
     /// Resolves the queries the frame's passes wrote and starts reading them back.
     fn request(&self, device: &wgpu::Device, queue: &wgpu::Queue) {
-        let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("stats line timestamps") });
-        enc.resolve_query_set(&self.set, 0..2, &self.resolve, 0);
-        enc.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 16);
-        queue.submit([enc.finish()]);
+        self.ts.submit_readback(device, queue);
         self.state.store(TIMER_MAPPING, Ordering::Release);
         let state = self.state.clone();
-        self.read.slice(..).map_async(wgpu::MapMode::Read, move |r| {
+        self.ts.read.slice(..).map_async(wgpu::MapMode::Read, move |r| {
             state.store(if r.is_ok() { TIMER_MAPPED } else { TIMER_FAILED }, Ordering::Release);
         });
     }
@@ -602,7 +577,7 @@ impl App {
         }
         if f0 < cap {
             // the pass timer around this accumulate only (not the reference's), when no reading is in flight
-            let timed = self.timer.as_ref().filter(|t| t.state.load(Ordering::Acquire) == TIMER_IDLE).map(|t| t.set.clone());
+            let timed = self.timer.as_ref().filter(|t| t.state.load(Ordering::Acquire) == TIMER_IDLE).map(|t| t.ts.set.clone());
             let is_timed = timed.is_some();
             self.renderer.set_pass_timer(timed);
             let done = self.renderer.accumulate(1);

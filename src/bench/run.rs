@@ -344,7 +344,7 @@ struct GpuRoom {
     scene: Scene,
 }
 
-type Timer = (wgpu::QuerySet, wgpu::Buffer, wgpu::Buffer);
+type Timer = crate::gpu::PassTimestamps;
 
 /// Accumulates one more frame of the current method and times it: the illuminance pass's
 /// timestamps when `qs` is given, else submit-to-done wall time. Returns ms.
@@ -352,21 +352,11 @@ fn timed_frame(r: &mut Renderer, qs: Option<&Timer>) -> Result<f64, String> {
     let t0 = Instant::now();
     r.accumulate(1)?;
     let dev = r.device().clone();
-    if let Some((q, resolve, read)) = qs {
-        let mut enc = dev.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("timestamps") });
-        enc.resolve_query_set(q, 0..2, resolve, 0);
-        enc.copy_buffer_to_buffer(resolve, 0, read, 0, 16);
-        r.queue().submit([enc.finish()]);
-        read.slice(..).map_async(wgpu::MapMode::Read, |_| {});
+    if let Some(q) = qs {
+        q.submit_readback(&dev, r.queue());
+        q.read.slice(..).map_async(wgpu::MapMode::Read, |_| {});
         dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
-        let ticks: [u64; 2] = {
-            let data = read.slice(..).get_mapped_range().map_err(|e| format!("{e:?}"))?;
-            let v: &[u64] = bytemuck::cast_slice(&data);
-            [v[0], v[1]]
-        };
-        read.unmap();
-        let period = r.queue().get_timestamp_period() as f64;
-        Ok(ticks[1].saturating_sub(ticks[0]) as f64 * period * 1e-6)
+        Ok(q.mapped_ms(r.queue()).unwrap_or(0.0))
     } else {
         dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
         Ok(t0.elapsed().as_secs_f64() * 1e3)
@@ -413,17 +403,10 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: 
     cx.adapter = desc.clone();
     log(&format!("adapter: {desc}"));
     let has_ts = granted.contains(wgpu::Features::TIMESTAMP_QUERY);
-    let qs = if has_ts {
-        let q = device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("pass"), ty: wgpu::QueryType::Timestamp, count: 2 });
-        let resolve = device.create_buffer(&wgpu::BufferDescriptor { label: Some("ts resolve"), size: 16, usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC, mapped_at_creation: false });
-        let read = device.create_buffer(&wgpu::BufferDescriptor { label: Some("ts read"), size: 16, usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false });
-        Some((q, resolve, read))
-    } else {
-        None
-    };
+    let qs = has_ts.then(|| Timer::new(&device));
     let mut r = Renderer::new(device, queue, wgpu::TextureFormat::Rgba8Unorm);
-    if let Some((q, _, _)) = &qs {
-        r.set_pass_timer(Some(q.clone()));
+    if let Some(q) = &qs {
+        r.set_pass_timer(Some(q.set.clone()));
     }
     for room in rooms {
         r.set_scene(&room.scene)?;

@@ -1358,6 +1358,56 @@ async fn map_read(device: &wgpu::Device, buf: &wgpu::Buffer) -> Result<Vec<u8>, 
     Ok(data)
 }
 
+/// Timestamp queries of the illuminance passes ([`Renderer::set_pass_timer`] takes `set`): the query
+/// set (query 0 the first pass's start, 1 the last pass's end) and the buffers to resolve and read them
+/// back. `polylight bench` waits for the reading; the page's stats line does not (src/web.rs).
+pub struct PassTimestamps {
+    pub set: wgpu::QuerySet,
+    pub resolve: wgpu::Buffer,
+    /// Map it (read) after [`PassTimestamps::submit_readback`], then [`PassTimestamps::mapped_ms`].
+    pub read: wgpu::Buffer,
+}
+
+impl PassTimestamps {
+    /// On a device with `TIMESTAMP_QUERY`.
+    pub fn new(device: &wgpu::Device) -> PassTimestamps {
+        let set = device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("pass timer"), ty: wgpu::QueryType::Timestamp, count: 2 });
+        let resolve = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("pass timer (resolved)"),
+            size: 16,
+            usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let read = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("pass timer (read back)"),
+            size: 16,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        PassTimestamps { set, resolve, read }
+    }
+
+    /// Resolves the two queries the passes wrote into `read` (submitted).
+    pub fn submit_readback(&self, device: &wgpu::Device, queue: &wgpu::Queue) {
+        let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("pass timer read-back") });
+        enc.resolve_query_set(&self.set, 0..2, &self.resolve, 0);
+        enc.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 16);
+        queue.submit([enc.finish()]);
+    }
+
+    /// From the mapped `read` buffer (unmapped after): (end − start) ticks × the queue's period, ms;
+    /// `None` when the mapping cannot be read or the end is not after the start.
+    pub fn mapped_ms(&self, queue: &wgpu::Queue) -> Option<f64> {
+        let ticks: Option<[u64; 2]> = self.read.slice(..).get_mapped_range().ok().map(|data| {
+            let v: &[u64] = bytemuck::cast_slice(&data);
+            [v[0], v[1]]
+        });
+        self.read.unmap();
+        let [t0, t1] = ticks?;
+        (t1 > t0).then(|| (t1 - t0) as f64 * queue.get_timestamp_period() as f64 * 1e-6)
+    }
+}
+
 /// Native device creation (headless; Mesa lavapipe in the tests).
 #[cfg(not(target_arch = "wasm32"))]
 pub mod native {
