@@ -59,12 +59,6 @@ fn auto_bound_at(li: u32, p: vec3f, nu: vec3f, hp: f32, dim: f32) -> f32 {
     return dim * imax * min(1.0, h / dd) / (dd * dd);
 }
 
-// The same for any normal n.
-fn auto_bound(li: u32, p: vec3f, n: vec3f, dim: f32) -> f32 {
-    let nu = n / max(length(n), 1e-30);
-    return auto_bound_at(li, p, nu, dot(p - lums[li].pos.xyz, lums[li].nadir.xyz), dim);
-}
-
 // A luminaire's point estimate (dimming included) at p with unit normal nu, or −1 when culled
 // against `sum`: point.wgsl's method_illuminance with the normal normalised by the caller and p's
 // height over the light plane shared by the bound and the guard (the pre-pass runs it for every

@@ -129,8 +129,6 @@ fn browser_instance() -> wgpu::Instance {
 /// the device is seen by every `App` made on it.
 #[wasm_bindgen]
 pub struct GpuDevice {
-    /// Whether the device has `timestamp-query` (requested where the adapter offers it).
-    timestamps: bool,
     instance: wgpu::Instance,
     adapter: wgpu::Adapter,
     device: wgpu::Device,
@@ -177,8 +175,7 @@ impl GpuDevice {
         let lost = Arc::new(AtomicBool::new(false));
         let flag = lost.clone();
         device.set_device_lost_callback(move |_reason, _msg| flag.store(true, Ordering::Relaxed));
-        let timestamps = device.features().contains(wgpu::Features::TIMESTAMP_QUERY);
-        Ok(GpuDevice { timestamps, instance, adapter, device, queue, lost })
+        Ok(GpuDevice { instance, adapter, device, queue, lost })
     }
 }
 
@@ -863,7 +860,7 @@ impl App {
             exposure_stops: 0.0,
             lux_scale: 0.0,
             diff_scale: 0.1,
-            timer: gpu.timestamps.then(|| PassTimer::new(&gpu.device)),
+            timer: gpu.device.features().contains(wgpu::Features::TIMESTAMP_QUERY).then(|| PassTimer::new(&gpu.device)),
         })
     }
 }

@@ -247,9 +247,8 @@ const CPU_ROUNDS: usize = 5;
 /// A CPU case over point sets: one row per method. With `min_s` > 0 the methods are timed in
 /// [`CPU_ROUNDS`] interleaved rounds of ≥ `min_s`/rounds each, and a method's time per pass is that
 /// of its fastest round: load from elsewhere on a shared machine only ever slows a round, and in
-/// rounds it falls on every method alike (timed one after the other, a burst of load fell on one
-/// method's whole time: `cubature-adaptive:1`'s ratio to `cubature` moved from 1.44–1.51 to 1.75
-/// between two benches of the same code). `reference` is timed by one pass.
+/// rounds it falls on every method alike (timed one after the other, it falls on whichever method
+/// runs then). `reference` is timed by one pass.
 fn cpu_case(cx: &mut Ctx, methods: &[Method], name: &str, case: &str, lums: &[(&Luminaire, f64)], pts: &[(DVec3, DVec3)], min_s: f64) -> Vec<(Method, Vec<f64>)> {
     let refs = reference(lums, pts);
     let rounds = if min_s > 0.0 { CPU_ROUNDS } else { 1 };
@@ -501,7 +500,7 @@ pub const GLOSSY_GPU_METHODS: [Method; 4] = [Method::Point, Method::Cubature, Me
 /// [`gpu_time`] at every size (the 24-luminaire room at the first size only).
 #[allow(clippy::too_many_arguments)]
 fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRoom], sizes: &[(u32, u32)], quick: bool, frames_opt: Option<u32>, log: &mut dyn FnMut(&str)) -> Result<(), String> {
-    let timer = if qs.is_some() { "timestamp" } else { "wall" };
+    let timer = timer_name(qs);
     for room in rooms {
         let (w0, h0) = sizes[0];
         r.resize(w0, h0)?;

@@ -866,7 +866,7 @@ function showStats(): void {
   const s = scene();
   const acc = lastStats.frames > 1 ? ` · ${lastStats.frames} frames` : '';
   // frame time: submit to onSubmittedWorkDone; the shading passes' GPU time where the device has
-  // timestamp queries (render's gpu_ms, the last timed frame)
+  // timestamp queries (App.gpuMs: the last timed frame whose reading has come back)
   const shadingMs = app.gpuMs();
   const shading = shadingMs !== undefined ? ` (shading ${shadingMs.toFixed(1)} ms GPU timestamps)` : '';
   // the reading of the frame just done may come back after it: show it when it does
