@@ -41,6 +41,9 @@ pub struct Luminaire {
     /// The photometry's largest intensity towards the lower / upper hemisphere
     /// ([`Photometry::max_cd_down_up`], taken once here: `auto`'s bound reads it per pixel).
     pub max_cd_down_up: (f64, f64),
+    /// Largest distance between two vertices of `polygon`, metres ([`Luminaire::diameter`], taken once
+    /// here: every shading query's light-plane guard reads it).
+    pub diameter_m: f64,
     /// `auto`'s error model, kept after first use ([`crate::shading::auto::model`]).
     pub auto_model: std::sync::OnceLock<crate::shading::auto::Model>,
     /// `auto`'s Gauss-rule nodes in this pose, kept after first use ([`crate::shading::auto::rules`]).
@@ -251,7 +254,8 @@ impl Luminaire {
             ));
         }
         let max_cd_down_up = photometry.max_cd_down_up();
-        Ok(Luminaire { photometry, position, nadir, c0, c90, polygon: poly, area_m2: area, warnings, max_cd_down_up, auto_model: Default::default(), auto_rules: Default::default() })
+        let diameter_m = polygon_diameter(&poly);
+        Ok(Luminaire { photometry, position, nadir, c0, c90, polygon: poly, area_m2: area, warnings, max_cd_down_up, diameter_m, auto_model: Default::default(), auto_rules: Default::default() })
     }
 
     /// A world direction in the luminaire frame: x = c0, y = c90, z = −nadir (docs/conventions.md).
@@ -271,12 +275,17 @@ impl Luminaire {
 
     /// Largest distance between two vertices of the polygon (its diameter), metres.
     pub fn diameter(&self) -> f64 {
-        let mut d: f64 = 0.0;
-        for (i, a) in self.polygon.iter().enumerate() {
-            for b in &self.polygon[i + 1..] {
-                d = d.max((*a - *b).length());
-            }
-        }
-        d
+        self.diameter_m
     }
+}
+
+/// Largest distance between two vertices.
+fn polygon_diameter(poly: &[DVec3]) -> f64 {
+    let mut d: f64 = 0.0;
+    for (i, a) in poly.iter().enumerate() {
+        for b in &poly[i + 1..] {
+            d = d.max((*a - *b).length());
+        }
+    }
+    d
 }

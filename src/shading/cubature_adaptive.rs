@@ -278,31 +278,40 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
     let dir = |x: DVec3| -> DVec3 { (x - q.p).normalize_or_zero() };
     let uq = dir(q.q);
     let (lq, cq) = if uq == DVec3::ZERO { (0.0, 0.0) } else { look(uq, &mut lookups) };
-    // nodes: direction, (L, c), radial edge term q→vᵢ
-    let mut nodes: Vec<(DVec3, (f64, f64), (f64, f64))> = Vec::with_capacity(m);
-    for x in &q.clipped {
+    // nodes: direction, (L, c), radial edge term q→vᵢ (on the stack for up to NODES_ON_STACK
+    // vertices, the usual case: this runs once per shading point)
+    type Node = (DVec3, (f64, f64), (f64, f64));
+    let mut stack = [(DVec3::ZERO, (0.0, 0.0), (0.0, 0.0)); NODES_ON_STACK];
+    let mut heap: Vec<Node>;
+    let nodes: &mut [Node] = if m <= NODES_ON_STACK {
+        &mut stack[..m]
+    } else {
+        heap = vec![(DVec3::ZERO, (0.0, 0.0), (0.0, 0.0)); m];
+        &mut heap
+    };
+    for (node, x) in nodes.iter_mut().zip(&q.clipped) {
         let u = dir(*x);
         let lc = if *x == q.q { (lq, cq) } else if u == DVec3::ZERO { (0.0, 0.0) } else { look(u, &mut lookups) };
-        nodes.push((u, lc, edge_term(uq, u, n)));
+        *node = (u, lc, edge_term(uq, u, n));
     }
     // the fan of geometry::fan: triangles (q, vᵢ, vᵢ₊₁) with positive area
     let scale = q.clipped.iter().map(|x| (*x - q.clipped[0]).length()).fold(0.0, f64::max);
     let tol = 1e-12 * scale * scale;
     // the list (module step 3), and the sum of the final triangles' E_T
-    let mut tris: Vec<Tri> = Vec::with_capacity(MAX_ACTIVE);
+    let mut tris = List { tri: [Tri::default(); MAX_ACTIVE], ind: [0.0; MAX_ACTIVE], len: 0 };
     let mut done = 0.0;
     let fin = |t: &Tri| final_estimate(t, q, model, min_cos);
     // the list full: the triangle with the smallest indicator (the first of equals) is made final
-    let evict = |tris: &mut Vec<Tri>, done: &mut f64| {
-        if tris.len() >= MAX_ACTIVE {
+    let evict = |tris: &mut List, done: &mut f64| {
+        if tris.len >= MAX_ACTIVE {
             let (mut wi, mut wv) = (0, f64::INFINITY);
-            for (i, t) in tris.iter().enumerate() {
-                if t.ind < wv {
-                    wv = t.ind;
+            for (i, v) in tris.ind[..tris.len].iter().enumerate() {
+                if *v < wv {
+                    wv = *v;
                     wi = i;
                 }
             }
-            *done += fin(&tris[wi]);
+            *done += fin(&tris.tri[wi]);
             tris.swap_remove(wi);
         }
     };
@@ -339,16 +348,16 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
     while lookups < lim && made < MAX_TRIANGLES {
         evict(&mut tris, &mut done);
         let (mut bi, mut bv) = (0, -1.0);
-        for (i, t) in tris.iter().enumerate() {
-            if t.ind > bv {
-                bv = t.ind;
+        for (i, v) in tris.ind[..tris.len].iter().enumerate() {
+            if *v > bv {
+                bv = *v;
                 bi = i;
             }
         }
         if !(bv > abs_tol) {
             break;
         }
-        let t = tris[bi];
+        let t = tris.tri[bi];
         // the edge with the largest luminance difference × angle
         let w = |k: usize| (t.l[k] - t.l[(k + 1) % 3]).abs() * t.th[k];
         let k = if w(0) >= w(1) && w(0) >= w(2) {
@@ -384,8 +393,37 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
         finish(&mut c1, prm);
         finish(&mut c2, prm);
         made += 1;
-        tris[bi] = c1;
+        tris.set(bi, c1);
         tris.push(c2);
     }
-    (done + tris.iter().map(fin).sum::<f64>(), lookups)
+    (done + tris.tri[..tris.len].iter().map(fin).sum::<f64>(), lookups)
+}
+
+/// Clipped polygons of up to this many vertices keep their nodes on the stack.
+const NODES_ON_STACK: usize = 40;
+
+/// The list of module step 3: at most [`MAX_ACTIVE`] triangles, their indicators beside them
+/// (the two scans per split read those alone), in order (the scans take the first of equals).
+struct List {
+    tri: [Tri; MAX_ACTIVE],
+    ind: [f64; MAX_ACTIVE],
+    len: usize,
+}
+
+impl List {
+    fn set(&mut self, i: usize, t: Tri) {
+        self.ind[i] = t.ind;
+        self.tri[i] = t;
+    }
+    /// Appends (the caller has made room: the list is below [`MAX_ACTIVE`]).
+    fn push(&mut self, t: Tri) {
+        self.set(self.len, t);
+        self.len += 1;
+    }
+    /// Removes triangle i, the last one taking its place (Vec::swap_remove's order).
+    fn swap_remove(&mut self, i: usize) {
+        self.len -= 1;
+        self.tri[i] = self.tri[self.len];
+        self.ind[i] = self.ind[self.len];
+    }
 }
