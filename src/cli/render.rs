@@ -226,9 +226,73 @@ fn draw_scale_bar(pm: &mut Pixmap, scale: f64, signed: bool) {
         // the unit goes with the short left label so the three labels never overlap
         vec![(0.0, "0 LX".into()), (0.5, fmt(scale / 2.0)), (1.0, fmt(scale))]
     };
-    for (t, s) in labels {
-        let tw = font::text_width(&s, text_scale) as f32;
-        let x = (x0 + t * bw - tw * t).clamp(0.0, w - tw);
+    for (x, s) in place_labels(&labels, x0, bw, w, text_scale) {
         font::draw_text(pm, &s, x, y0 + bh + 4.0, text_scale, Color::WHITE);
+    }
+}
+
+/// Left edges of the scale bar's labels, each at its fraction t of the bar from x0 (the first
+/// left-aligned, the last right-aligned, the middle centred), inside an image w wide. A middle
+/// label that would come closer than one character to an end label is left out (a 160-pixel image
+/// has room for "0 LX" and "1000" only), and so is the last one where even the two ends collide.
+fn place_labels(labels: &[(f32, String)], x0: f32, bw: f32, w: f32, text_scale: u32) -> Vec<(f32, String)> {
+    let gap = font::text_width("0", text_scale) as f32 + text_scale as f32;
+    let boxes: Vec<(f32, f32, &String)> = labels
+        .iter()
+        .map(|(t, s)| {
+            let tw = font::text_width(s, text_scale) as f32;
+            let x = (x0 + t * bw - tw * t).clamp(0.0, (w - tw).max(0.0));
+            (x, x + tw, s)
+        })
+        .collect();
+    let mut kept: Vec<(f32, f32, &String)> = Vec::new();
+    let n = boxes.len();
+    // the ends first, then the middle ones where they fit
+    let mut order = vec![0];
+    if n > 1 {
+        order.push(n - 1);
+    }
+    order.extend(1..n.saturating_sub(1));
+    for i in order {
+        let b = boxes[i];
+        if kept.iter().all(|k| b.1 + gap <= k.0 || k.1 + gap <= b.0) {
+            kept.push(b);
+        }
+    }
+    kept.sort_by(|a, b| a.0.total_cmp(&b.0));
+    kept.into_iter().map(|(x, _, s)| (x, s.clone())).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The labels the bar draws never overlap and stay inside the image, down to 160 pixels; the
+    /// middle one is kept where there is room.
+    #[test]
+    fn scale_labels_do_not_overlap() {
+        for w in [160.0f32, 200.0, 320.0, 480.0, 1280.0] {
+            let text_scale = if w >= 480.0 { 2 } else { 1 };
+            let bw = (w * 0.4).max(40.0).min(w - 8.0);
+            let x0 = w - bw - 8.0;
+            for labels in [
+                vec![(0.0, "0 LX".to_string()), (0.5, "500".into()), (1.0, "1000".into())],
+                vec![(0.0, "0 LX".to_string()), (0.5, "25000".into()), (1.0, "50000".into())],
+                vec![(0.0, "-50%".to_string()), (0.5, "0".into()), (1.0, "+50%".into())],
+            ] {
+                let placed = place_labels(&labels, x0, bw, w, text_scale);
+                assert!(placed.len() >= 2, "{w}: {placed:?}");
+                for (i, (x, s)) in placed.iter().enumerate() {
+                    let r = x + font::text_width(s, text_scale) as f32;
+                    assert!(*x >= 0.0 && r <= w, "{w}: {s} outside");
+                    if let Some((x2, s2)) = placed.get(i + 1) {
+                        assert!(r < *x2, "{w}: {s} and {s2} overlap");
+                    }
+                }
+                if w >= 480.0 && labels[2].1 == "1000" {
+                    assert_eq!(placed.len(), 3, "{w}: {placed:?}");
+                }
+            }
+        }
     }
 }
