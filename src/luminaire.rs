@@ -181,7 +181,7 @@ impl Luminaire {
                     warnings.push(format!(
                         "the luminous area ({}) has a luminous height of {} m; only its face perpendicular to the nadir is modelled",
                         o.shape.as_str(),
-                        o.height_m
+                        (o.height_m * 1e6).round() / 1e6 // to the µm: a file's mm times 0.001 prints 0.12374880000000002
                     ));
                 }
                 // The local list runs counter-clockwise in (x = c0, y = c90), i.e. around +z = −nadir;
