@@ -39,9 +39,9 @@ fn fmt_cd(v: f64, step: f64) -> String {
 /// spokes outside the circle. (The legend, two lines in the top left corner, is drawn beside them.)
 fn labels(s: f32, cx: f32, cy: f32, radius: f32, scale: u32, step: f64, rings: i32) -> Vec<(String, f32, f32)> {
     let mut out = Vec::new();
-    let lh = text_height(scale) as f32 + 4.0;
+    let lh = line_height(scale);
     for (i, unit) in ["CD", "GAMMA DEG"].into_iter().enumerate() {
-        out.push((unit.to_string(), s - text_width(unit, scale) as f32 - 8.0, 6.0 + i as f32 * lh));
+        out.push((unit.to_string(), s - text_width(unit, scale) as f32 - 8.0, corner_line_y(i, scale)));
     }
     // every ring, or every second or third where they lie closer than a line (the outermost always)
     let stride = ((lh / (radius / rings as f32)).ceil() as i32).max(1);
@@ -62,6 +62,16 @@ fn labels(s: f32, cx: f32, cy: f32, radius: f32, scale: u32, step: f64, rings: i
         }
     }
     out
+}
+
+/// Height of a line of text with its spacing, pixels.
+fn line_height(scale: u32) -> f32 {
+    text_height(scale) as f32 + 4.0
+}
+
+/// Top of line i of the text in a corner (the legend's, the units').
+fn corner_line_y(i: usize, scale: u32) -> f32 {
+    6.0 + i as f32 * line_height(scale)
 }
 
 /// The circle's centre and radius in an s × s image whose text is drawn at `scale`: the labels
@@ -148,10 +158,8 @@ pub fn draw(p: &Photometry, size: u32) -> Option<Pixmap> {
         draw_text(&mut pm, &text, x, y, scale, dark);
     }
     // legend
-    let mut y = 6.0;
-    for (_, color, name) in curves {
-        draw_text(&mut pm, name, 8.0, y, scale, color);
-        y += text_height(scale) as f32 + 4.0;
+    for (i, (_, color, name)) in curves.into_iter().enumerate() {
+        draw_text(&mut pm, name, 8.0, corner_line_y(i, scale), scale, color);
     }
     Some(pm)
 }
@@ -177,9 +185,8 @@ mod tests {
                 let rings = ((imax / step).ceil() as i32).max(1);
                 let (cx, cy, radius) = layout(s, scale);
                 let mut ls = labels(s, cx, cy, radius, scale, step, rings);
-                let lh = text_height(scale) as f32 + 4.0;
-                ls.push(("C0-C180".into(), 8.0, 6.0));
-                ls.push(("C90-C270".into(), 8.0, 6.0 + lh));
+                ls.push(("C0-C180".into(), 8.0, corner_line_y(0, scale)));
+                ls.push(("C90-C270".into(), 8.0, corner_line_y(1, scale)));
                 let h = text_height(scale) as f32;
                 let rect = |(t, x, y): &(String, f32, f32)| (*x, *y, x + text_width(t, scale) as f32, y + h);
                 for (i, a) in ls.iter().enumerate() {

@@ -281,12 +281,12 @@ pub fn eval_model(q: &Query, levels: u32, contrast: f64, rel_tol: f64, span: f64
     // nodes: direction, (L, c), radial edge term q→vᵢ (on the stack for up to NODES_ON_STACK
     // vertices, the usual case: this runs once per shading point)
     type Node = (DVec3, (f64, f64), (f64, f64));
-    let mut stack = [(DVec3::ZERO, (0.0, 0.0), (0.0, 0.0)); NODES_ON_STACK];
+    let mut stack = [Node::default(); NODES_ON_STACK];
     let mut heap: Vec<Node>;
     let nodes: &mut [Node] = if m <= NODES_ON_STACK {
         &mut stack[..m]
     } else {
-        heap = vec![(DVec3::ZERO, (0.0, 0.0), (0.0, 0.0)); m];
+        heap = vec![Node::default(); m];
         &mut heap
     };
     for (node, x) in nodes.iter_mut().zip(&q.clipped) {
