@@ -257,13 +257,15 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
         return;
     }
     let nu = n / nl;
-    let l0 = frame.lrange.x;
-    let l1 = min(frame.lrange.y, l0 + AUTO_GROUP);
+    let lr = lum_range();
+    let l0 = lr.x;
+    let l1 = min(lr.y, l0 + AUTO_GROUP);
     // the pre-pass over every luminaire (the allowance needs the whole E), culling against the
     // running sum; the group's e_i kept
     var sum = 0.0;
     var lit = 0.0;
-    for (var i = 0u; i < frame.size.z; i = i + 1u) {
+    let nlum = lum_count();
+    for (var i = 0u; i < nlum; i = i + 1u) {
         let e = auto_point(i, p, nu, sum);
         if (i >= l0 && i < l1) {
             auto_e[lix * AUTO_GROUP + (i - l0)] = e;

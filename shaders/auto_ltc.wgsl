@@ -184,7 +184,7 @@ fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u) {
     if (!x.ok) {
         return;
     }
-    let nlum = frame.size.z;
+    let nlum = lum_count();
     var l_hat = x.albedo * max(accum[idx], 0.0) / 3.141592653589793;
     for (var li = 0u; li < nlum; li = li + 1u) {
         let c = auto_ltc_candidate(li, x);
@@ -193,8 +193,9 @@ fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u) {
         }
     }
     let allowance = AUTO_TOL * l_hat / sqrt(f32(max(nlum, 1u)));
-    let l0 = frame.lrange.x;
-    let l1 = min(frame.lrange.y, l0 + AUTO_GROUP);
+    let lr = lum_range();
+    let l0 = lr.x;
+    let l1 = min(lr.y, l0 + AUTO_GROUP);
     var s = 0.0;
     var mask = 0u;
     for (var li = l0; li < l1; li = li + 1u) {

@@ -13,6 +13,23 @@
 @group(0) @binding(5) var<storage, read_write> accum: array<f32>;  // Σ over frames of E (lux)
 @group(0) @binding(6) var profile_axes: texture_2d<f32>;           // rows 2k, 2k+1: C and γ angles of layer k
 
+// The luminaire count and this dispatch's luminaire range [x, y), bounded by the luminaire buffer.
+// Every loop over luminaires takes its bounds from these, never from `frame` alone, and no `if`
+// tests a value of `frame` alone: lavapipe (Mesa 22.3, lvp_inline_uniforms.c) treats a loop bound or
+// an `if` condition that depends only on uniform-buffer values as "inlinable" and then, at every
+// dispatch, clones the shader with those values as constants and compiles it again (LLVM; its disk
+// cache only hides the cost where the values repeat). Measured with MESA_SHADER_CACHE_DISABLE=true
+// at 32×18 (examples/pipeline_compiles.rs): every `cubature+ltc` frame took 12 s and every
+// `specular-reference` frame 5 s (its frame index changes each frame, so not even the cache helped);
+// bounded by arrayLength, which it cannot inline, 15 ms and 0.4 s after the first. Same values.
+fn lum_count() -> u32 {
+    return min(frame.size.z, arrayLength(&lums));
+}
+fn lum_range() -> vec2u {
+    let n = arrayLength(&lums);
+    return vec2u(min(frame.lrange.x, n), min(frame.lrange.y, n));
+}
+
 // World direction → luminaire frame (x = C0, y = C90, z = −nadir).
 fn to_local(li: u32, d: vec3f) -> vec3f {
     return vec3f(dot(d, lums[li].c0.xyz), dot(d, lums[li].c90.xyz), -dot(d, lums[li].nadir.xyz));

@@ -207,7 +207,8 @@ fn gloss_main(@builtin(global_invocation_id) gid: vec3u) {
     let eye = frame.cam_pos.xyz;
     var e = 0.0;
     var s = 0.0;
-    for (var li = 0u; li < frame.size.z; li = li + 1u) {
+    let nlum = lum_count();
+    for (var li = 0u; li < nlum; li = li + 1u) {
         let g = cubature_ltc(li, p, n, eye, rough, f0);
         let dim = lums[li].pos.w;
         if (g.e > 0.0 && g.e < 3.0e38) {

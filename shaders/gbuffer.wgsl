@@ -29,7 +29,9 @@ fn gbuffer_main(@builtin(global_invocation_id) gid: vec3u) {
     let d = normalize(frame.cam_fwd.xyz + frame.cam_right.xyz * sx + frame.cam_up.xyz * sy);
     var best = 3.0e38;
     var hit = -1;
-    for (var i = 0u; i < frame.params.x; i = i + 1u) {
+    // (bounded by the buffer, not frame.params.x alone: common.wgsl, lum_count)
+    let ntri = min(frame.params.x, arrayLength(&tris));
+    for (var i = 0u; i < ntri; i = i + 1u) {
         let t = tris[i];
         let e1 = t.v1.xyz - t.v0.xyz;
         let e2 = t.v2.xyz - t.v0.xyz;

@@ -15,7 +15,8 @@ fn illum_main(@builtin(global_invocation_id) gid: vec3u) {
     var rng = pcg(idx ^ pcg(frame.size.w * 9781u + frame.params.z));
     var e = 0.0;
     // (frame.lrange: all luminaires, or one at a time for the reference; src/gpu/mod.rs)
-    for (var li = frame.lrange.x; li < frame.lrange.y; li = li + 1u) {
+    let lr = lum_range();
+    for (var li = lr.x; li < lr.y; li = li + 1u) {
         let v = method_illuminance(li, p, n, &rng);
         // shading::sanitize: a method never contributes NaN, Inf or a negative value.
         if (v > 0.0 && v < 3.0e38) {

@@ -110,14 +110,12 @@ fn ref_sum(li: u32, qy: Query, sq2: f32) -> f32 {
     // 4-point Gauss–Legendre on [0, 1].
     var gx = array<f32, 4>(0.0694318442029737, 0.3300094782075719, 0.6699905217924281, 0.9305681557970263);
     var gw = array<f32, 4>(0.1739274225687269, 0.3260725774312731, 0.3260725774312731, 0.1739274225687269);
-    // Panel offsets of this frame (0 for the first frame).
-    var os = 0.0;
-    var ow = 0.0;
-    if (frame.size.w > 0u) {
-        var st = pcg(frame.size.w * 7919u + 17u);
-        os = rand01(&st);
-        ow = rand01(&st);
-    }
+    // Panel offsets of this frame (0 for the first frame; by select, not an `if` on the frame index:
+    // common.wgsl, lum_count).
+    var st = pcg(frame.size.w * 7919u + 17u);
+    let first = frame.size.w == 0u;
+    let os = select(rand01(&st), 0.0, first);
+    let ow = select(rand01(&st), 0.0, first);
     let nadir = lums[li].nadir.xyz;
     let tol = fan_tol(li);
     let m = qy.nclip;

@@ -181,7 +181,8 @@ fn spec_ref_main(@builtin(global_invocation_id) gid: vec3u) {
     var rng = pcg(idx ^ pcg(frame.size.w * 9781u + frame.params.z + frame.lrange.x * 7919u));
     var e = 0.0;
     var s = 0.0;
-    for (var li = frame.lrange.x; li < frame.lrange.y; li = li + 1u) {
+    let lr = lum_range();
+    for (var li = lr.x; li < lr.y; li = li + 1u) {
         let dim = lums[li].pos.w;
         let v = method_illuminance(li, p, n, &rng);
         if (v > 0.0 && v < 3.0e38) {
