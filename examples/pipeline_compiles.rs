@@ -1,5 +1,5 @@
-//! Wall time of three successive frames of each method at 32×18 in the glossy office, and of four
-//! display draws: on lavapipe run it with MESA_SHADER_CACHE_DISABLE=true, where a method whose later
+//! Wall time of three first frames (reset before each) of each method at 32×18 in the glossy office
+//! (for the progressive ones then of three more, not reset), and of four display draws: on lavapipe run it with MESA_SHADER_CACHE_DISABLE=true, where a method whose later
 //! frames cost as much as its first compiles its shader again at every dispatch (shaders/common.wgsl,
 //! lum_count, says when lavapipe does that).
 //! MESA_SHADER_CACHE_DISABLE=true cargo run --release --example pipeline_compiles [METHOD,METHOD…]
@@ -31,6 +31,16 @@ fn main() {
             r.accumulate(1).unwrap();
             r.device().poll(wgpu::PollType::wait_indefinitely()).unwrap();
             ts.push(format!("{:9.1}", t0.elapsed().as_secs_f64() * 1e3));
+        }
+        // a progressive method's next frames (not reset): specular-reference's later frames differ
+        if matches!(m, Method::Mc { .. } | Method::Reference | Method::SpecularReference) {
+            ts.push("| then".into());
+            for _ in 0..3 {
+                let t0 = Instant::now();
+                r.accumulate(1).unwrap();
+                r.device().poll(wgpu::PollType::wait_indefinitely()).unwrap();
+                ts.push(format!("{:9.1}", t0.elapsed().as_secs_f64() * 1e3));
+            }
         }
         println!("{:20} frames {} ms", m.label(), ts.join(" "));
     }

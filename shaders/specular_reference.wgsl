@@ -161,10 +161,26 @@ fn spec_reference(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32, 
     return sum;
 }
 
-// Entry point of the progressive `specular-reference` pipeline: reference's E into `accum`, the
-// specular MC estimate into `spec_accum` (both Σ over frames; the display divides by the count).
+// Entry points of the progressive `specular-reference` pipeline: the specular MC estimate into
+// `spec_accum`, E into `accum` (both Σ over frames; the display divides by the count).
+// E is the reference's (reference.wgsl) on the first frame only (`spec_ref_main`): its error there,
+// about 1e-3, is far below the specular estimate's noise, and it costs most of a frame (a panel rule
+// over the polygon against 2·SPEC_REF_SAMPLES samples). Later frames (`spec_ref_more`) re-add the
+// mean so far, accum/f (f frames before this one, all luminaires), in the dispatch of the first
+// luminaire (src/gpu/mod.rs dispatches one luminaire at a time), so that the mean stays the first
+// frame's E while the specular term converges.
 @compute @workgroup_size(8, 8)
 fn spec_ref_main(@builtin(global_invocation_id) gid: vec3u) {
+    spec_ref_pixel(gid, true);
+}
+
+@compute @workgroup_size(8, 8)
+fn spec_ref_more(@builtin(global_invocation_id) gid: vec3u) {
+    spec_ref_pixel(gid, false);
+}
+
+// One pixel's frame: E by the reference where `with_e`, else re-added from the mean (above).
+fn spec_ref_pixel(gid: vec3u, with_e: bool) {
     let pix = surface_pixel(gid);
     if (pix < 0) {
         return;
@@ -182,11 +198,17 @@ fn spec_ref_main(@builtin(global_invocation_id) gid: vec3u) {
     var e = 0.0;
     var s = 0.0;
     let lr = lum_range();
+    if (!with_e) {
+        // (a select, not an `if` on values of the frame alone: common.wgsl, lum_count)
+        e = select(0.0, accum[idx] / f32(max(frame.size.w, 1u)), lr.x == 0u);
+    }
     for (var li = lr.x; li < lr.y; li = li + 1u) {
         let dim = lums[li].pos.w;
-        let v = method_illuminance(li, p, n, &rng);
-        if (v > 0.0 && v < 3.0e38) {
-            e = e + v * dim;
+        if (with_e) {
+            let v = method_illuminance(li, p, n, &rng);
+            if (v > 0.0 && v < 3.0e38) {
+                e = e + v * dim;
+            }
         }
         let sp = spec_reference(li, p, n, eye, rough, f0, &rng);
         if (sp > 0.0 && sp < 3.0e38) {

@@ -251,3 +251,40 @@ fn auto_ltc_matches_cpu_per_pixel() {
     assert!(pts > 500 && full > 500, "both tiers: {pts} point, {full} full");
     assert!(off * 100 <= n && worst < 0.05, "{off} of {n} pixels off by > 0.1 %, worst {worst}");
 }
+
+/// The GPU `specular-reference`'s E is the reference's first frame, kept over later frames (they add
+/// only the specular samples; specular_reference.wgsl): after 1 and after 6 frames it is the GPU
+/// `reference`'s one-frame E at every pixel, to f32 rounding of the running sum.
+#[test]
+fn specular_reference_keeps_its_first_frame_e() {
+    let s = glossy_scene();
+    let mut r = renderer();
+    r.resize(24, 18).unwrap();
+    r.set_scene(&s).unwrap();
+    r.set_method(Method::Reference);
+    r.accumulate(1).unwrap();
+    let e_ref = pollster::block_on(r.read_illuminance()).unwrap();
+    r.set_method(Method::SpecularReference);
+    r.reset();
+    r.accumulate(1).unwrap();
+    let e1 = pollster::block_on(r.read_illuminance()).unwrap();
+    let s1 = pollster::block_on(r.read_specular()).unwrap();
+    r.accumulate(5).unwrap();
+    let e6 = pollster::block_on(r.read_illuminance()).unwrap();
+    let s6 = pollster::block_on(r.read_specular()).unwrap();
+    let emax = e_ref.iter().copied().fold(0.0f32, f32::max);
+    assert!(emax > 0.0);
+    let (mut worst1, mut worst6, mut moved) = (0.0f32, 0.0f32, 0);
+    for i in 0..e_ref.len() {
+        assert!(e6[i].is_finite() && e6[i] >= 0.0 && s6[i].is_finite() && s6[i] >= 0.0);
+        worst1 = worst1.max((e1[i] - e_ref[i]).abs() / emax);
+        worst6 = worst6.max((e6[i] - e_ref[i]).abs() / emax);
+        if s6[i] != s1[i] {
+            moved += 1;
+        }
+    }
+    eprintln!("specular-reference E against reference's first frame: worst {worst1:.2e} after 1 frame, {worst6:.2e} after 6 (of the image's largest); specular changed at {moved} pixels");
+    assert!(worst1 < 1e-6 && worst6 < 1e-5, "worst {worst1} {worst6}");
+    // the specular term still accumulates new samples
+    assert!(moved > 20, "{moved}");
+}

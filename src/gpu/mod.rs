@@ -35,6 +35,9 @@ pub const BAND_PIXELS: u32 = 65536;
 /// Vertices per luminaire polygon the GPU accepts (`MAX_VERTS` in common.wgsl).
 pub const MAX_VERTS: usize = 32;
 
+/// The pipeline of `specular-reference`'s frames after the first (entry point `spec_ref_more`).
+const SPEC_REF_MORE: &str = "specular-reference/more";
+
 /// What the display pass shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum View {
@@ -712,20 +715,25 @@ impl Renderer {
             }
         }
         if !self.pipelines.contains_key(&key) && m.is_specular() {
-            let (src, entry) = match m {
-                Method::CubatureLtc => (shaders::compose_gloss(), "gloss_main"),
-                _ => (shaders::compose_spec_reference(), "spec_ref_main"),
+            // specular-reference: its first frame under key, the later ones (E re-added, not
+            // recomputed; specular_reference.wgsl) under SPEC_REF_MORE
+            let (src, entries): (String, &[(&str, &str)]) = match m {
+                Method::CubatureLtc => (shaders::compose_gloss(), &[("gloss_main", "")]),
+                _ => (shaders::compose_spec_reference(), &[("spec_ref_main", ""), ("spec_ref_more", SPEC_REF_MORE)]),
             };
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
-            let p = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(&key),
-                layout: Some(&self.gloss_layout),
-                module: &module,
-                entry_point: Some(entry),
-                compilation_options: Default::default(),
-                cache: None,
-            });
-            self.pipelines.insert(key.clone(), p);
+            for (entry, name) in entries {
+                let name = if name.is_empty() { key.clone() } else { name.to_string() };
+                let p = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                    label: Some(&name),
+                    layout: Some(&self.gloss_layout),
+                    module: &module,
+                    entry_point: Some(entry),
+                    compilation_options: Default::default(),
+                    cache: None,
+                });
+                self.pipelines.insert(name, p);
+            }
         }
         if !self.pipelines.contains_key(&key) && matches!(m, Method::Auto { .. }) {
             let src = shaders::compose(m)?;
@@ -1011,7 +1019,7 @@ impl Renderer {
                             end_of_pass_write_index: if last { Some(1) } else { None },
                         });
                         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("illum"), timestamp_writes: tw });
-                        pass.set_pipeline(pipeline);
+                        pass.set_pipeline(if m == Method::SpecularReference && done + f > 0 { &self.pipelines[SPEC_REF_MORE] } else { pipeline });
                         pass.set_bind_group(0, &bg, &[]);
                         pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
                     }
