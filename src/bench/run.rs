@@ -491,8 +491,9 @@ pub const GLOSSY_GPU_METHODS: [Method; 4] = [Method::Point, Method::Cubature, Me
 
 /// The glossy rooms (issue 7, item 7). Accuracy at the first size: per pixel luminance towards the
 /// camera (`frame_luminance`) of each method against `specular-reference` accumulated on the GPU —
-/// frames in doublings (2, 4, 8, … ≤ 1024; `--quick`: 2) while the next doubling fits a 60 s budget,
-/// its MC noise estimated from the mean of the first half against the second (their difference has
+/// frames in doublings (2, 4, 8, … ≤ 1024; `--quick`: 2) while the next doubling fits a 60 s budget
+/// for the frames after the first (the first also computes E, which the later ones keep), its MC
+/// noise (of the specular term: E is the first frame's in every frame) estimated from the mean of the first half against the second (their difference has
 /// twice the variance of a half, four times that of the whole mean: noise = |first − second|/2). Its
 /// row's `nrmse`/`mean_rel`/`max_rel` are that noise estimate and its `ms` the median of its frames.
 /// At sampled pixels the GPU reference and `cubature+ltc` are also checked against their CPU twins
@@ -525,15 +526,19 @@ fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRo
         let mut first = frame_luminance(r, &gp)?;
         let mut first_spec = pollster::block_on(r.read_specular())?;
         let mut k = 1u32;
+        let t_first = t0.elapsed().as_secs_f64();
         let all = loop {
+            let tb = Instant::now();
             for _ in 0..k {
                 ref_ms.push(timed_frame(r, qs)?);
             }
             let all = frame_luminance(r, &gp)?;
             let all_spec = pollster::block_on(r.read_specular())?;
+            let batch_s = tb.elapsed().as_secs_f64();
             k *= 2;
-            // the next doubling costs about as much as everything so far
-            if 2 * k > max_frames || 2.0 * t0.elapsed().as_secs_f64() > budget_s {
+            // the next doubling costs about twice this one (the frames after the first add only the
+            // specular samples, specular_reference.wgsl); the budget is for those frames
+            if 2 * k > max_frames || t0.elapsed().as_secs_f64() - t_first + 2.0 * batch_s > budget_s {
                 break (all, all_spec);
             }
             first = all;
@@ -1036,7 +1041,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
     s += "- `office`: the standard room `public/scenes/office.json` on the GPU; `office-24`: the same room with 24 luminaires (6 × 4 grid). Accuracy at sampled pixels against the CPU `reference` at the pixels' world points; `ms` = GPU time of the illuminance pass per frame (`timer`: `timestamp` = timestamp queries, median of the timed frames; `wall` = median submit-to-done wall time over 30 frames after warm-up; the methods of a room and size interleaved in rounds — per round and method one warm-up frame, then the timed one — so that load from elsewhere on the machine falls on all alike).\n";
     s += "- CPU rows (`device` = cpu): `width` × `height` = the number of points evaluated, `ms` = wall time of one pass over them (`near-field`: the methods timed in 5 interleaved rounds, each method's fastest round), `timer` = wall, `evals_per_s` = luminaire-point evaluations per second; `points` (every row) = the lit points or sampled pixels (E_ref > 1 % of the case's largest) that the errors are over.\n";
     s += "- `near-field-glossy` (issue 7): per luminaire, near-field points seen by an eye — the mirror view of the direction to the polygon's closest point, and 30°, 70°, 88° from the normal on its side — on glossy materials (perceptual roughness 0.1, 0.3, 0.6; F₀ 0.04; albedo 0.5); the luminance towards the eye (cd/m²) of `cubature+ltc` and the diffuse-only ρE/π of `cubature` and `cubature-adaptive` against `specular-reference` converged on the CPU (src/bench/glossy.rs). `near-field-specular`: the specular term alone (albedo 0). `evals_per_s` = luminance evaluations per second.\n";
-    s += "- `office-glossy`: `public/scenes/office_glossy.json` on the GPU (`office-glossy-24`: the same room with 24 luminaires, first size only): per pixel luminance towards the camera of `point`, `cubature` (ρE/π) and `cubature+ltc` against `specular-reference` accumulated on the GPU; the `specular-reference` row's errors are its own estimated MC noise.\n";
+    s += "- `office-glossy`: `public/scenes/office_glossy.json` on the GPU (`office-glossy-24`: the same room with 24 luminaires, first size only): per pixel luminance towards the camera of `point`, `cubature` (ρE/π) and `cubature+ltc` against `specular-reference` accumulated on the GPU (its E from its first frame, the specular term over all of them); the `specular-reference` row's errors are its own estimated MC noise and its `ms` the median of its frames, nearly all of them after the first (which also computes E).\n";
     s += "- `nrmse` = √(Σ(E − E_ref)²/Σ E_ref²); `mean_rel`, `max_rel` over the lit points (E_ref > 1 % of the case's largest); the glossy cases the same with luminance for E.\n\n";
 
     s += "## cubature-adaptive against cubature (near-field set)\n\n";
