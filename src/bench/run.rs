@@ -493,8 +493,9 @@ pub const GLOSSY_GPU_METHODS: [Method; 4] = [Method::Point, Method::Cubature, Me
 /// camera (`frame_luminance`) of each method against `specular-reference` accumulated on the GPU —
 /// frames in doublings (2, 4, 8, … ≤ 1024; `--quick`: 2) while the next doubling fits a 60 s budget
 /// for the frames after the first (the first also computes E, which the later ones keep), its MC
-/// noise (of the specular term: E is the first frame's in every frame) estimated from the mean of the first half against the second (their difference has
-/// twice the variance of a half, four times that of the whole mean: noise = |first − second|/2). Its
+/// noise (the specular term's: E is the first frame's in every frame) estimated from the mean of the
+/// first half against the second (their difference has twice the variance of a half, four times that
+/// of the whole mean: noise = |first − second|/2). Its
 /// row's `nrmse`/`mean_rel`/`max_rel` are that noise estimate and its `ms` the median of its frames.
 /// At sampled pixels the GPU reference and `cubature+ltc` are also checked against their CPU twins
 /// (notes in the report), and the CPU twins give `evals_per_s`. Speed: each method's pass timed as
