@@ -439,10 +439,16 @@ fn odd_but_usable_values_warn() {
     let p = parse_str(&GOOD.replace("100 70 0", "100 -7 0")).unwrap();
     assert!(p.warnings.iter().any(|w| w.contains("negative")), "{:?}", p.warnings);
     assert_eq!(p.intensity(180.0, 45.0), 0.0);
-    // multiplier 0
+    // multiplier 0: its own warning, not a second one for the dark table
     let p = parse_str(&replace_token(3, "0")).unwrap();
     assert!(p.warnings.iter().any(|w| w.contains("multiplier is 0")), "{:?}", p.warnings);
+    assert!(!p.warnings.iter().any(|w| w.contains("emits no light")), "{:?}", p.warnings);
     assert_eq!(p.max_cd(), 0.0);
+    // a table of zeros (and negatives, read as 0): loads, says the luminaire emits no light
+    let p = parse_str(&GOOD.replace("100 80 0\n100 70 0", "0 -3 0\n0 0 0")).unwrap();
+    assert_eq!(p.max_cd(), 0.0);
+    assert!(p.warnings.iter().any(|w| w.contains("emits no light")), "{:?}", p.warnings);
+    assert!(!parse_str(GOOD).unwrap().warnings.iter().any(|w| w.contains("emits no light")));
     // flux above the lamp flux by more than 5 %
     let p = parse_str(&replace_token(2, "10")).unwrap();
     assert!(p.warnings.iter().any(|w| w.contains("exceeds the lamp flux")), "{:?}", p.warnings);

@@ -273,12 +273,29 @@ fn lor_scales_the_stated_flux_and_odd_values_warn() {
         p.warnings
     );
     assert_eq!(p.intensity(0.0, 0.0), 0.0);
+    assert!(!p.warnings.iter().any(|w| w.contains("emits no light")), "{:?}", p.warnings);
     // the synthetic grid's flux is far from its 1000 lm: a mismatch warning
     assert!(
         p.warnings.iter().any(|w| w.contains("integrated flux")),
         "{:?}",
         p.warnings
     );
+}
+
+/// A table with no intensity above 0 loads with a warning that the luminaire emits no light.
+#[test]
+fn a_dark_table_warns() {
+    let t = read("synthetic_isym4.ldt");
+    let lines: Vec<&str> = t.lines().collect();
+    // the intensities: lines 56 to the end, 3 stored planes (C0, C45, C90: Isym 4) × 5 angles
+    assert_eq!(lines.len(), 55 + 15);
+    let mut dark = t.clone();
+    for line in 56..=lines.len() {
+        dark = with_line(&dark, line, if line % 3 == 0 { "-1" } else { "0" });
+    }
+    let p = parse_str(&dark);
+    assert_eq!(p.max_cd(), 0.0);
+    assert!(p.warnings.iter().any(|w| w.contains("emits no light")), "{:?}", p.warnings);
 }
 
 #[test]

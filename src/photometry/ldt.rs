@@ -568,6 +568,7 @@ pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
         warnings,
     };
     p.validate()?;
+    p.warnings.extend(p.dark_warning());
 
     // Integrated flux against what the file states (> 5 % apart: a warning).
     if let Some(s) = p.stated_flux_lm {

@@ -312,6 +312,12 @@ impl Photometry {
         Ok(())
     }
 
+    /// The warning for a table in which no intensity is above 0 cd (a luminaire that emits no light:
+    /// loads, every method answers 0), or None.
+    pub(crate) fn dark_warning(&self) -> Option<String> {
+        (!self.candela.iter().any(|v| *v > 0.0)).then(|| "no intensity in the table is above 0 cd: the luminaire emits no light".to_string())
+    }
+
     /// Intensity in candela at C (any real, wrapped) and γ (degrees, clamped to [0, 180]).
     /// Bilinear in (C, γ) on the (possibly non-equidistant) grid; 0 outside the stored γ range;
     /// negative table values (which load with a warning) read as 0.
