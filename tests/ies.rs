@@ -449,6 +449,10 @@ fn odd_but_usable_values_warn() {
     assert_eq!(p.max_cd(), 0.0);
     assert!(p.warnings.iter().any(|w| w.contains("emits no light")), "{:?}", p.warnings);
     assert!(!parse_str(GOOD).unwrap().warnings.iter().any(|w| w.contains("emits no light")));
+    // one vertical angle: a single direction per plane
+    let p = parse_str("IESNA:LM-63-2002\nTILT=NONE\n1 1000 1 1 1 1 2 0.5 0.5 0\n1 1 10\n0\n0\n100\n").unwrap();
+    assert!(p.warnings.iter().any(|w| w.contains("one gamma angle (0°)")), "{:?}", p.warnings);
+    assert!(!parse_str(GOOD).unwrap().warnings.iter().any(|w| w.contains("one gamma angle")));
     // flux above the lamp flux by more than 5 %
     let p = parse_str(&replace_token(2, "10")).unwrap();
     assert!(p.warnings.iter().any(|w| w.contains("exceeds the lamp flux")), "{:?}", p.warnings);

@@ -282,7 +282,8 @@ fn lor_scales_the_stated_flux_and_odd_values_warn() {
     );
 }
 
-/// A table with no intensity above 0 loads with a warning that the luminaire emits no light.
+/// A table with no intensity above 0 loads with a warning that the luminaire emits no light; one of a
+/// single gamma angle with a warning that says so.
 #[test]
 fn a_dark_table_warns() {
     let t = read("synthetic_isym4.ldt");
@@ -296,6 +297,14 @@ fn a_dark_table_warns() {
     let p = parse_str(&dark);
     assert_eq!(p.max_cd(), 0.0);
     assert!(p.warnings.iter().any(|w| w.contains("emits no light")), "{:?}", p.warnings);
+    // one gamma angle (Ng 1 on line 6, γ 0 on line 51, one value per stored plane)
+    let mut one: Vec<String> = lines.iter().map(|l| l.to_string()).collect();
+    one[5] = "1".into();
+    let mut kept: Vec<String> = one[..51].to_vec();
+    kept.extend(["100", "200", "300"].map(String::from));
+    let p = parse_str(&(kept.join("\n") + "\n"));
+    assert!(p.warnings.iter().any(|w| w.contains("one gamma angle (0°)")), "{:?}", p.warnings);
+    assert!(!parse_str(&t).warnings.iter().any(|w| w.contains("one gamma angle") || w.contains("emits no light")));
 }
 
 #[test]

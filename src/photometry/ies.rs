@@ -554,6 +554,7 @@ pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
     if multiplier != 0.0 && ballast != 0.0 && !(year < 1995 && blp == 0.0) {
         p.warnings.extend(p.dark_warning());
     }
+    p.warnings.extend(p.single_gamma_warning());
     if let Some(s) = p.stated_flux_lm {
         let f = p.flux_lm();
         if s > 0.0 && f > 1.05 * s {

@@ -318,6 +318,12 @@ impl Photometry {
         (!self.candela.iter().any(|v| *v > 0.0)).then(|| "no intensity in the table is above 0 cd: the luminaire emits no light".to_string())
     }
 
+    /// The warning for a table of a single gamma angle (the intensity is defined in that one
+    /// direction per C plane and 0 at every other gamma: it integrates to 0 lm), or None.
+    pub(crate) fn single_gamma_warning(&self) -> Option<String> {
+        (self.gamma_angles.len() == 1).then(|| format!("the table has one gamma angle ({}°): the intensity is 0 at every other angle and integrates to 0 lm", self.gamma_angles[0]))
+    }
+
     /// Intensity in candela at C (any real, wrapped) and γ (degrees, clamped to [0, 180]).
     /// Bilinear in (C, γ) on the (possibly non-equidistant) grid; 0 outside the stored γ range;
     /// negative table values (which load with a warning) read as 0.
