@@ -755,6 +755,30 @@ impl App {
         })
     }
 
+    /// A Promise of the current method's illuminance error against the reference over the frame
+    /// (what the difference and split views compare; the reference accumulates while they show):
+    /// `{"nrmse", "mean_rel", "max_rel", "lit", "frames", "reference_frames"}`, the relative errors
+    /// over the lit pixels (reference above 1 % of its largest, as `polylight bench` counts them), or
+    /// null before the reference has a frame.
+    #[wasm_bindgen(js_name = frameError)]
+    pub fn frame_error(&self) -> js_sys::Promise {
+        let (frames, ref_frames) = self.renderer.frames();
+        if frames == 0 || ref_frames == 0 {
+            return js_sys::Promise::resolve(&JsValue::NULL);
+        }
+        let est = self.renderer.read_illuminance_detached();
+        let refs = self.renderer.read_reference_detached();
+        wasm_bindgen_futures::future_to_promise(async move {
+            let js = |e: String| JsValue::from(JsError::new(&e));
+            let e: Vec<f64> = est.finish().await.map_err(js)?.into_iter().map(f64::from).collect();
+            let r: Vec<f64> = refs.finish().await.map_err(js)?.into_iter().map(f64::from).collect();
+            let x = crate::bench::sets::errors(&e, &r);
+            Ok(JsValue::from_str(
+                &json!({ "nrmse": x.nrmse, "mean_rel": x.mean_rel, "max_rel": x.max_rel, "lit": x.lit, "frames": frames, "reference_frames": ref_frames }).to_string(),
+            ))
+        })
+    }
+
     /// "Nice" scale bound (1, 2 or 5 × 10^k) at least `v`.
     #[wasm_bindgen(js_name = niceCeil)]
     pub fn nice_ceil(v: f64) -> f64 {

@@ -1169,6 +1169,16 @@ impl Renderer {
     /// Starts reading the current method's whole illuminance buffer (see [`PixelRead`]);
     /// [`FrameRead::finish`] returns lux per pixel, rows from the top.
     pub fn read_illuminance_detached(&self) -> FrameRead {
+        self.read_mean_detached(&self.accum, self.frames)
+    }
+
+    /// [`Renderer::read_illuminance_detached`] for the reference's accumulator
+    /// ([`Renderer::accumulate_reference`]).
+    pub fn read_reference_detached(&self) -> FrameRead {
+        self.read_mean_detached(&self.ref_accum, self.ref_frames)
+    }
+
+    fn read_mean_detached(&self, buf: &wgpu::Buffer, frames: u32) -> FrameRead {
         let size = (self.width as u64) * (self.height as u64) * 4;
         let staging = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("frame readback"),
@@ -1177,9 +1187,9 @@ impl Renderer {
             mapped_at_creation: false,
         });
         let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame readback") });
-        enc.copy_buffer_to_buffer(&self.accum, 0, &staging, 0, size);
+        enc.copy_buffer_to_buffer(buf, 0, &staging, 0, size);
         self.queue.submit([enc.finish()]);
-        let inv = if self.frames > 0 { 1.0 / self.frames as f32 } else { 0.0 };
+        let inv = if frames > 0 { 1.0 / frames as f32 } else { 0.0 };
         FrameRead { device: self.device.clone(), staging, inv }
     }
 

@@ -98,6 +98,23 @@ export function formatLux(v: number): string {
   return `${v.toFixed(digits)} lx`;
 }
 
+/** The current method's illuminance error against the reference over the frame (App.frameError). */
+export interface FrameError { nrmse: number; mean_rel: number; max_rel: number; lit: number; frames: number; reference_frames: number }
+
+/** A relative error as a percentage people read: 2 significant figures below 10 %, none above. */
+export function formatPercent(v: number): string {
+  if (!Number.isFinite(v)) return '—';
+  const p = 100 * v;
+  if (p === 0) return '0 %';
+  return `${p >= 10 ? p.toFixed(0) : p >= 1 ? p.toFixed(1) : p >= 0.1 ? p.toFixed(2) : p.toPrecision(2)} %`;
+}
+
+/** The line the difference and split views show under the picture. */
+export function formatFrameError(e: FrameError): string {
+  const frames = e.reference_frames === 1 ? '1 frame' : `${e.reference_frames} frames`;
+  return `E against reference (${frames}): NRMSE ${formatPercent(e.nrmse)} · mean ${formatPercent(e.mean_rel)} · max ${formatPercent(e.max_rel)} over ${e.lit} lit pixels`;
+}
+
 /** The scene in the URL hash: `#scene=` + base64url(UTF-8 JSON). */
 export function sceneToHash(sceneJson: string): string {
   return '#scene=' + base64urlEncode(new TextEncoder().encode(sceneJson));

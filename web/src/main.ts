@@ -4,7 +4,7 @@ import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
   isPhotometryFile, isGlossyMethod, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel, dropPositions,
-  type Orbit,
+  formatFrameError, type FrameError, type Orbit,
 } from './logic.ts';
 import * as store from './store.ts';
 
@@ -439,6 +439,7 @@ function wireControls(): void {
       showAlert(errText(err));
     }
     $('split-divider').hidden = v !== 'split';
+    if (v !== 'difference' && v !== 'split') $('error-stats').hidden = true;
     showLegend();
     if (v === 'split') $('split-divider').style.left = `${splitFraction * 100}%`;
     dirty = true;
@@ -829,8 +830,31 @@ function loop(): void {
     // the refinement of this kind of picture ends here: keep this level (before a next change
     // restarts it, so that the same picture comes back at the same resolution)
     if (!finalLevel.has(key) && key === costKey() && refineTarget() < 0 && costPerPixel() !== undefined) finalLevel.set(key, level);
-    if (app === a) showStats();
+    if (app === a) {
+      showStats();
+      showFrameError(a);
+    }
   }, () => { inFlight = false; });
+}
+
+/** The difference and split views: the current method's error against the reference, read back
+ * after each frame (one reading in flight; the page idles once both have stopped refining). */
+let frameErrorPending = false;
+function showFrameError(a: App): void {
+  const el = $('error-stats');
+  const view = $<HTMLSelectElement>('view').value;
+  if (view !== 'difference' && view !== 'split') {
+    el.hidden = true;
+    return;
+  }
+  if (frameErrorPending) return;
+  frameErrorPending = true;
+  (a.frameError() as Promise<string | null>).then((j) => {
+    const v = $<HTMLSelectElement>('view').value;
+    if (j === null || app !== a || (v !== 'difference' && v !== 'split')) return;
+    el.textContent = formatFrameError(JSON.parse(j) as FrameError);
+    el.hidden = false;
+  }, () => { /* a lost device: the recovery redraws */ }).finally(() => { frameErrorPending = false; });
 }
 
 /** The colour scale of the illuminance and difference views (the renderer's own colour map). */

@@ -230,10 +230,25 @@ test('the difference view of reference against itself is black, of point against
   let maxv = 0;
   for (let i = 0; i < diff.rgba.length; i += 4) maxv = Math.max(maxv, diff.rgba[i], diff.rgba[i + 1], diff.rgba[i + 2]);
   assert.equal(maxv, 0, `reference vs itself: brightest channel ${maxv}, mean luma ${whole}`);
+  // the error line under the picture (App.frameError): 0 for reference against itself
+  const errorLine = async (re) => {
+    await page.waitForFunction((src) => {
+      const el = document.getElementById('error-stats');
+      return el && !el.hidden && new RegExp(src).test(el.textContent ?? '');
+    }, re.source, { timeout: 60000 });
+    return page.locator('#error-stats').textContent();
+  };
+  console.log(`reference vs itself: "${await errorLine(/NRMSE 0 % · mean 0 % · max 0 % over [1-9]\d* lit pixels/)}"`);
   await page.selectOption('#method', 'point');
   await settle(page, 1);
   const diff2 = await canvasPixels(page);
   assert.ok(meanLuma(diff2, 0, 0, diff2.width, diff2.height) > 1, 'point vs reference shows no difference');
+  const line = await errorLine(/NRMSE [0-9.]+ % · mean [0-9.]+ % · max [0-9.]+ %/);
+  console.log(`point vs reference: "${line}"`);
+  const nrmse = Number(/NRMSE ([0-9.]+) %/.exec(line)[1]);
+  assert.ok(nrmse > 0.1 && nrmse < 100, line);
+  await page.selectOption('#view', 'shaded');
+  assert.equal(await page.locator('#error-stats').isHidden(), true);
   assert.equal(await page.locator('[role=alert]').isHidden(), true);
   assert.deepEqual(errors, []);
   await context.close();

@@ -104,8 +104,8 @@ export async function settle(page, n = 2) {
   await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
 }
 
-/** Overlays on the canvas (panel, alert, lux readout) are hidden while the picture is captured. */
-export const HIDE_OVERLAYS = '#panel, #alert, #lux, #legend, #overlay, #drop-hint { visibility: hidden !important; }';
+/** Overlays on the canvas (panel, alert, lux readout, legend, error line) are hidden while the picture is captured. */
+export const HIDE_OVERLAYS = '#panel, #alert, #lux, #legend, #error-stats, #overlay, #drop-hint { visibility: hidden !important; }';
 
 /** Screenshot of the canvas (what the page shows, overlays hidden) as { width, height, rgba }. */
 export async function canvasPixels(page) {

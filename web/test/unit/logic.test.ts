@@ -3,7 +3,22 @@ import assert from 'node:assert/strict';
 import {
   isPhotometryFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions,
+  formatPercent, formatFrameError,
 } from '../../src/logic.ts';
+
+test('relative errors read as percentages', () => {
+  assert.equal(formatPercent(0), '0 %');
+  assert.equal(formatPercent(0.1234), '12 %');
+  assert.equal(formatPercent(0.01234), '1.2 %');
+  assert.equal(formatPercent(0.001234), '0.12 %');
+  assert.equal(formatPercent(0.00001234), '0.0012 %');
+  assert.equal(formatPercent(Number.NaN), '—');
+  assert.equal(
+    formatFrameError({ nrmse: 0.0312, mean_rel: 0.02, max_rel: 0.4, lit: 1234, frames: 1, reference_frames: 8 }),
+    'E against reference (8 frames): NRMSE 3.1 % · mean 2.0 % · max 40 % over 1234 lit pixels',
+  );
+  assert.match(formatFrameError({ nrmse: 0, mean_rel: 0, max_rel: 0, lit: 5, frames: 1, reference_frames: 1 }), /\(1 frame\): NRMSE 0 %/);
+});
 
 test('the glossy methods need the LTC table', () => {
   for (const m of ['cubature+ltc', 'specular-reference', 'auto+ltc', 'auto+ltc:5']) assert.ok(isGlossyMethod(m), m);
