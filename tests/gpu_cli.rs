@@ -48,6 +48,21 @@ fn difference_of_reference_with_itself_is_black() {
         }
     }
     assert!(counted > 0);
+    // the error figures it prints: 0 against itself
+    assert!(err.contains("against reference (") && err.contains("NRMSE 0.0000;") && err.contains("max 0.0000"), "{err}");
+}
+
+/// `--view difference` prints the bench's error figures of the method against the reference: for
+/// `point` in the office an NRMSE above 1 % (its near-field failure next to the luminaires).
+#[test]
+fn difference_prints_the_error_against_the_reference() {
+    let png = tmp("ptdiff.png");
+    let (ok, err) = render(&[&office(), "--method", "point", "--width", "64", "--height", "48", "--out", png.to_str().unwrap(), "--view", "difference"]);
+    assert!(ok, "{err}");
+    let line = err.lines().find(|l| l.starts_with("against reference (")).unwrap_or_else(|| panic!("{err}"));
+    let nrmse: f64 = line.split("NRMSE ").nth(1).and_then(|s| s.split(';').next()).and_then(|s| s.parse().ok()).unwrap_or_else(|| panic!("{line}"));
+    assert!(nrmse > 0.01 && nrmse.is_finite(), "{line}");
+    assert!(line.contains("lit pixels"), "{line}");
 }
 
 #[test]

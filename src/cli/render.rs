@@ -128,6 +128,16 @@ fn run_inner(args: &[String]) -> Result<(), String> {
             bar = Some((params.diff_scale as f64, true));
             let mean = d.iter().map(|v| *v as f64).sum::<f64>() / d.len().max(1) as f64 + 0.0;
             eprintln!("difference against reference: |relative difference| mean {mean:.4}, 90th percentile {:.4}, 99th {:.4}, max {:.4}", pct(0.9), pct(0.99), pct(1.0));
+            // the bench's (and the page's difference view's) error figures
+            let x = crate::bench::sets::errors(&e.iter().map(|v| *v as f64).collect::<Vec<_>>(), &er.iter().map(|v| *v as f64).collect::<Vec<_>>());
+            eprintln!(
+                "against reference ({} frame(s)): NRMSE {:.4}; over the {} lit pixels (reference above 1 % of its largest) mean relative error {:.4}, max {:.4}",
+                r.frames().1,
+                x.nrmse,
+                x.lit,
+                x.mean_rel,
+                x.max_rel
+            );
         }
     }
     let rgba = pollster::block_on(r.draw_to_rgba8(&params))?;
