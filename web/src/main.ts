@@ -838,8 +838,10 @@ function loop(): void {
 }
 
 /** The difference and split views: the current method's error against the reference, read back
- * after each frame (one reading in flight; the page idles once both have stopped refining). */
+ * after each frame (one reading in flight, and one more after it for the frames done meanwhile: the
+ * page idles once both have stopped refining, and the last frame's figures must show). */
 let frameErrorPending = false;
+let frameErrorAgain = false;
 function showFrameError(a: App): void {
   const el = $('error-stats');
   const view = $<HTMLSelectElement>('view').value;
@@ -847,14 +849,23 @@ function showFrameError(a: App): void {
     el.hidden = true;
     return;
   }
-  if (frameErrorPending) return;
+  if (frameErrorPending) {
+    frameErrorAgain = true;
+    return;
+  }
   frameErrorPending = true;
   (a.frameError() as Promise<string | null>).then((j) => {
     const v = $<HTMLSelectElement>('view').value;
     if (j === null || app !== a || (v !== 'difference' && v !== 'split')) return;
     el.textContent = formatFrameError(JSON.parse(j) as FrameError);
     el.hidden = false;
-  }, () => { /* a lost device: the recovery redraws */ }).finally(() => { frameErrorPending = false; });
+  }, () => { /* a lost device: the recovery redraws */ }).finally(() => {
+    frameErrorPending = false;
+    if (frameErrorAgain && app === a) {
+      frameErrorAgain = false;
+      showFrameError(a);
+    }
+  });
 }
 
 /** The colour scale of the illuminance and difference views (the renderer's own colour map). */
