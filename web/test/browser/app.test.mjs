@@ -245,8 +245,10 @@ test('the difference view of reference against itself is black, of point against
   assert.ok(meanLuma(diff2, 0, 0, diff2.width, diff2.height) > 1, 'point vs reference shows no difference');
   const line = await errorLine(/NRMSE [0-9.]+ % · mean [0-9.]+ % · max [0-9.]+ %/);
   console.log(`point vs reference: "${line}"`);
+  // (point's error next to the recessed luminaires, on the ceiling in their light plane, can exceed
+  // 100 %: no upper bound)
   const nrmse = Number(/NRMSE ([0-9.]+) %/.exec(line)[1]);
-  assert.ok(nrmse > 0.1 && nrmse < 100, line);
+  assert.ok(nrmse > 0.1 && Number.isFinite(nrmse), line);
   await page.selectOption('#view', 'shaded');
   assert.equal(await page.locator('#error-stats').isHidden(), true);
   assert.equal(await page.locator('[role=alert]').isHidden(), true);
