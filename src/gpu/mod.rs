@@ -702,37 +702,24 @@ impl Renderer {
                 let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
                 for entry in ["auto_dispatch_args", "auto_ltc_full", "auto_ltc_classify"] {
                     let label = format!("{key}/{entry}");
-                    let p = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                        label: Some(&label),
-                        layout: Some(if entry == "auto_dispatch_args" { &self.auto_layout } else { &self.auto_ltc_layout }),
-                        module: &module,
-                        entry_point: Some(entry),
-                        compilation_options: Default::default(),
-                        cache: None,
-                    });
+                    let p = self.compute_pipeline(&label, if entry == "auto_dispatch_args" { &self.auto_layout } else { &self.auto_ltc_layout }, &module, entry);
                     self.pipelines.insert(if entry == "auto_ltc_classify" { key.clone() } else { label }, p);
                 }
             }
         }
         if !self.pipelines.contains_key(&key) && m.is_specular() {
-            // specular-reference: its first frame under key, the later ones (E re-added, not
-            // recomputed; specular_reference.wgsl) under SPEC_REF_MORE
-            let (src, entries): (String, &[(&str, &str)]) = match m {
-                Method::CubatureLtc => (shaders::compose_gloss(), &[("gloss_main", "")]),
-                _ => (shaders::compose_spec_reference(), &[("spec_ref_main", ""), ("spec_ref_more", SPEC_REF_MORE)]),
-            };
+            let src = if m == Method::CubatureLtc { shaders::compose_gloss() } else { shaders::compose_spec_reference() };
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
-            for (entry, name) in entries {
-                let name = if name.is_empty() { key.clone() } else { name.to_string() };
-                let p = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some(&name),
-                    layout: Some(&self.gloss_layout),
-                    module: &module,
-                    entry_point: Some(entry),
-                    compilation_options: Default::default(),
-                    cache: None,
-                });
-                self.pipelines.insert(name, p);
+            if m == Method::CubatureLtc {
+                let p = self.compute_pipeline(&key, &self.gloss_layout, &module, "gloss_main");
+                self.pipelines.insert(key.clone(), p);
+            } else {
+                // its first frame under key, the later ones (E re-added, not recomputed;
+                // specular_reference.wgsl) under SPEC_REF_MORE
+                let first = self.compute_pipeline(&key, &self.gloss_layout, &module, "spec_ref_main");
+                let more = self.compute_pipeline(SPEC_REF_MORE, &self.gloss_layout, &module, "spec_ref_more");
+                self.pipelines.insert(key.clone(), first);
+                self.pipelines.insert(SPEC_REF_MORE.to_string(), more);
             }
         }
         if !self.pipelines.contains_key(&key) && matches!(m, Method::Auto { .. }) {
@@ -741,31 +728,29 @@ impl Renderer {
             // key → auto_classify; the other entry points under "key/entry"
             for entry in ["auto_dispatch_args", "auto_gauss", "auto_clipped", "auto_near", "auto_classify"] {
                 let label = format!("{key}/{entry}");
-                let p = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                    label: Some(&label),
-                    layout: Some(&self.auto_layout),
-                    module: &module,
-                    entry_point: Some(entry),
-                    compilation_options: Default::default(),
-                    cache: None,
-                });
+                let p = self.compute_pipeline(&label, &self.auto_layout, &module, entry);
                 self.pipelines.insert(if entry == "auto_classify" { key.clone() } else { label }, p);
             }
         }
         if !self.pipelines.contains_key(&key) {
             let src = shaders::compose(m)?;
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
-            let p = self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-                label: Some(&key),
-                layout: Some(&self.illum_layout),
-                module: &module,
-                entry_point: Some("illum_main"),
-                compilation_options: Default::default(),
-                cache: None,
-            });
+            let p = self.compute_pipeline(&key, &self.illum_layout, &module, "illum_main");
             self.pipelines.insert(key.clone(), p);
         }
         Ok(&self.pipelines[&key])
+    }
+
+    /// The compute pipeline of `entry` in `module` on `layout`, labelled `label`.
+    fn compute_pipeline(&self, label: &str, layout: &wgpu::PipelineLayout, module: &wgpu::ShaderModule, entry: &str) -> wgpu::ComputePipeline {
+        self.device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some(label),
+            layout: Some(layout),
+            module,
+            entry_point: Some(entry),
+            compilation_options: Default::default(),
+            cache: None,
+        })
     }
 
     fn frame_uniform(&self, frame_index: u32, samples: u32) -> FrameU {
@@ -1129,6 +1114,11 @@ impl Renderer {
     }
 
     async fn read_buffer(&self, src: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, String> {
+        map_read(&self.device, &self.stage(src, size)).await
+    }
+
+    /// A mappable copy of the first `size` bytes of `src`, queued now.
+    fn stage(&self, src: &wgpu::Buffer, size: u64) -> wgpu::Buffer {
         let staging = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
             size,
@@ -1138,8 +1128,7 @@ impl Renderer {
         let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("readback") });
         enc.copy_buffer_to_buffer(src, 0, &staging, 0, size);
         self.queue.submit([enc.finish()]);
-        let out = map_read(&self.device, &staging).await?;
-        Ok(out)
+        staging
     }
 
     /// Starts reading one pixel (x right, y down from the top-left, in pixels of the renderer's
@@ -1179,16 +1168,7 @@ impl Renderer {
     }
 
     fn read_mean_detached(&self, buf: &wgpu::Buffer, frames: u32) -> FrameRead {
-        let size = (self.width as u64) * (self.height as u64) * 4;
-        let staging = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("frame readback"),
-            size,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("frame readback") });
-        enc.copy_buffer_to_buffer(buf, 0, &staging, 0, size);
-        self.queue.submit([enc.finish()]);
+        let staging = self.stage(buf, (self.width as u64) * (self.height as u64) * 4);
         let inv = if frames > 0 { 1.0 / frames as f32 } else { 0.0 };
         FrameRead { device: self.device.clone(), staging, inv }
     }
@@ -1200,10 +1180,7 @@ impl Renderer {
 
     /// A per-pixel accumulator divided by its frame count (0 with no frames), row-major from the top.
     async fn read_mean(&self, buf: &wgpu::Buffer, frames: u32) -> Result<Vec<f32>, String> {
-        let n = (self.width * self.height) as u64;
-        let b = self.read_buffer(buf, n * 4).await?;
-        let inv = if frames > 0 { 1.0 / frames as f32 } else { 0.0 };
-        Ok(bytemuck::cast_slice::<u8, f32>(&b).iter().map(|v| v * inv).collect())
+        self.read_mean_detached(buf, frames).finish().await
     }
 
     /// Specular luminance (cd/m²) per pixel of `cubature+ltc` (0 for the other methods), row-major from
