@@ -248,16 +248,19 @@ const CPU_ROUNDS: usize = 5;
 /// [`CPU_ROUNDS`] interleaved rounds of ≥ `min_s`/rounds each, and a method's time per pass is that
 /// of its fastest round: load from elsewhere on a shared machine only ever slows a round, and in
 /// rounds it falls on every method alike (timed one after the other, it falls on whichever method
-/// runs then). `reference` is timed by one pass.
+/// runs then). `reference` is timed by one pass, the one that gives the errors' reference values.
 fn cpu_case(cx: &mut Ctx, methods: &[Method], name: &str, case: &str, lums: &[(&Luminaire, f64)], pts: &[(DVec3, DVec3)], min_s: f64) -> Vec<(Method, Vec<f64>)> {
+    // `reference` is timed by this pass, the one whose values the errors are against
+    let t0 = Instant::now();
     let refs = reference(lums, pts);
+    let t_ref = t0.elapsed().as_secs_f64();
     let rounds = if min_s > 0.0 { CPU_ROUNDS } else { 1 };
     let mut timed: Vec<(Vec<f64>, f64)> = Vec::new();
     for round in 0..rounds {
         for (i, m) in methods.iter().enumerate() {
             if *m == Method::Reference {
                 if round == 0 {
-                    timed.push((refs.clone(), timed_eval(*m, lums, pts, 0.0).1));
+                    timed.push((refs.clone(), t_ref));
                 }
                 continue;
             }
