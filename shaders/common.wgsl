@@ -74,12 +74,11 @@ fn profile_cgamma(li: u32, c_deg: f32, gamma_deg: f32) -> f32 {
     var c = c_deg - grid.x;
     c = c - 360.0 * floor(c / 360.0);
     let layer = i32(info.x);
-    var cb: vec2f;
-    if (grid.y > 0.0) {
-        cb = axis_bracket(2 * layer, nc + 1u, 0.0, grid.y, c);
-    } else {
-        cb = axis_bracket(2 * layer, nc + 1u, 0.0, 0.0, c + grid.x);
-    }
+    // equidistant C (grid.y > 0): arithmetic from 0 on the shifted angle; else the search on the
+    // file's own angles. One call, its arguments chosen (two calls under an `if` would both run on
+    // a SIMD software rasteriser, which executes both sides of a branch under a lane mask).
+    let c_eq = grid.y > 0.0;
+    let cb = axis_bracket(2 * layer, nc + 1u, 0.0, select(0.0, grid.y, c_eq), select(c + grid.x, c, c_eq));
     let i0 = u32(cb.x);
     let tu = cb.y;
     var j0 = 0u;
@@ -101,12 +100,12 @@ fn profile_cgamma(li: u32, c_deg: f32, gamma_deg: f32) -> f32 {
 
 // Intensity (cd) towards a direction in the luminaire frame; cos γ = −z/|d|, C = atan2(y, x)
 // (photometry::direction_to_cgamma). γ via atan2 keeps precision near the nadir; zero reads as nadir.
+// One lookup written once: a second call under an `if` (for d = 0) would run on every lane of a SIMD
+// software rasteriser, both sides of a branch executing under a lane mask.
 fn intensity_local(li: u32, d: vec3f) -> f32 {
     let rxy = length(d.xy);
-    if (rxy == 0.0 && d.z == 0.0) {
-        return profile_cgamma(li, 0.0, 0.0);
-    }
-    let g = degrees(atan2(rxy, -d.z));
+    let zero = rxy == 0.0 && d.z == 0.0;
+    let g = select(degrees(atan2(rxy, -d.z)), 0.0, zero);
     var c = 0.0;
     if (rxy > 0.0) {
         c = degrees(atan2(d.y, d.x));
@@ -210,12 +209,14 @@ fn make_query(li: u32, point: vec3f, normal: vec3f) -> Query {
     // Sutherland–Hodgman against n·(x − p) ≥ 0.
     let m = lums[li].info.w;
     var k = 0u;
+    var cut = false; // a vertex below the horizon: the polygon was clipped
     for (var i = 0u; i < m; i = i + 1u) {
         let j = select(i + 1u, 0u, i + 1u == m);
         let a = lums[li].verts[i].xyz;
         let b = lums[li].verts[j].xyz;
         let da = dot(n, a - p);
         let db = dot(n, b - p);
+        cut = cut || da < 0.0;
         if (da >= 0.0) {
             clip[k] = a;
             k = k + 1u;
@@ -226,16 +227,20 @@ fn make_query(li: u32, point: vec3f, normal: vec3f) -> Query {
             k = k + 1u;
         }
     }
-    // Drop consecutive (and wrap-around) duplicates; fewer than 3 left: nothing visible.
+    // Drop consecutive (and wrap-around) duplicates; fewer than 3 left: nothing visible. Only a cut
+    // polygon can have them (Luminaire::new rejects a vertex that repeats the one before it), so an
+    // uncut one keeps its k = m vertices without the pass: the loop's trip count is 0 then, which a
+    // SIMD software rasteriser skips only where every lane's is (a branch around it would not be).
     let tol = 1e-7 * lums[li].extra.z;
-    var kk = 0u;
-    for (var i = 0u; i < k; i = i + 1u) {
+    var kk = select(0u, k, !cut);
+    let kd = select(0u, k, cut);
+    for (var i = 0u; i < kd; i = i + 1u) {
         if (kk == 0u || length(clip[kk - 1u] - clip[i]) > tol) {
             clip[kk] = clip[i];
             kk = kk + 1u;
         }
     }
-    while (kk > 1u && length(clip[0] - clip[kk - 1u]) <= tol) {
+    while (cut && kk > 1u && length(clip[0] - clip[kk - 1u]) <= tol) {
         kk = kk - 1u;
     }
     if (kk < 3u) {
