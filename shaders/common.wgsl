@@ -38,12 +38,18 @@ fn to_local(li: u32, d: vec3f) -> vec3f {
 // Interval index (x) and fraction (y, as bits) of a value on a profile axis of n nodes (row `row`
 // of the axes texture): arithmetic when the axis is equidistant (step > 0), else binary search
 // (src/gpu/profile.rs, ProfileLayer::bracket).
+// AXES_SEARCHED, a constant of the composition (src/gpu/shaders.rs, `common`), is false when every
+// profile of the scene has equidistant axes (the renderer keeps a pipeline of each kind): the search
+// is then compiled out. A SIMD software rasteriser (lavapipe; SwiftShader in the browser) runs both
+// sides of the `if` under a lane mask, so the search's texture loads cost every lookup even where no
+// lane takes them: without them `point` took 16 ms instead of 24–35, `cubature` 387–410 instead of
+// 503–520 (office-24, 256×144, lavapipe; docs/methods.md, "The intensity lookup").
 fn axis_bracket(row: i32, n: u32, start: f32, step: f32, x: f32) -> vec2f {
     if (n < 2u) {
         return vec2f(0.0, 0.0);
     }
-    if (step > 0.0) {
-        let u = clamp((x - start) / step, 0.0, f32(n - 1u));
+    if (step > 0.0 || !AXES_SEARCHED) {
+        let u = clamp((x - start) / select(1.0, step, step > 0.0), 0.0, f32(n - 1u));
         let i = min(u32(floor(u)), n - 2u);
         return vec2f(f32(i), u - f32(i));
     }

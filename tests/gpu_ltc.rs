@@ -15,8 +15,9 @@ fn validate(name: &str, src: &str) {
 
 #[test]
 fn cubature_ltc_wgsl_validates() {
-    let src = shaders::compose_gloss();
-    validate("cubature_ltc.wgsl", &src);
+    for searched in [true, false] {
+        validate("cubature_ltc.wgsl", &shaders::compose_gloss(searched));
+    }
 }
 
 const QUERY_VEC4: usize = 6; // (cos_v, roughness, n, 0), 5 vertices

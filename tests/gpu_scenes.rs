@@ -385,3 +385,61 @@ fn display_formats_agree() {
         assert!(images[0][v].chunks_exact(4).any(|p| p[0] > 100 || p[1] > 100 || p[2] > 100));
     }
 }
+
+/// The renderer keeps two kinds of pipeline (shaders::compose's `searched`): with the axis search,
+/// where some profile of the scene has an axis that is not equidistant, and without it. A scene of
+/// an equidistant and an irregular profile, then the equidistant one alone, then both again: each
+/// per pixel against the CPU, and the last exactly the first (the kinds switch both ways).
+#[test]
+fn equidistant_and_searched_pipelines_switch() {
+    let eq = Arc::new(Photometry::load(&data_dir().join("eulumdat-luminance_sample_01.ldt")).unwrap());
+    let irr = Arc::new(Photometry::load(&data_dir().join("synthetic_irregular.ies")).unwrap());
+    let both = scene(
+        r#"{"room":{"size":[4,3,3]},"luminaires":[{"photometry":"eq","position":[1.2,1.5,2.4]},{"photometry":"irr","position":[2.8,1.5,2.4],"c0":[1,0.3,0]}],
+            "camera":{"position":[0.2,0.2,1.2],"target":[3,2.5,1.0],"fov_y_deg":100}}"#,
+        &[("eq", eq.clone()), ("irr", irr)],
+    );
+    let mut one = both.clone();
+    one.luminaires.truncate(1);
+    let mut r = renderer();
+    r.resize(32, 24).unwrap();
+    let mut first: Vec<Vec<f32>> = Vec::new();
+    for (step, s) in [&both, &one, &both].into_iter().enumerate() {
+        r.set_scene(s).unwrap();
+        let (gp, gn) = pollster::block_on(r.read_gbuffer_after(&mut |r| r.accumulate(1))).unwrap();
+        for (k, m) in [Method::Cubature, Method::parse("auto").unwrap()].into_iter().enumerate() {
+            r.set_method(m);
+            r.accumulate(1).unwrap();
+            let e = pollster::block_on(r.read_illuminance()).unwrap();
+            let lums: Vec<(&polylight::luminaire::Luminaire, f64)> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+            let cpu: Vec<f64> = (0..e.len())
+                .map(|i| {
+                    if gp[i][3] < 0.0 {
+                        0.0
+                    } else if let Method::Auto { tol_permille } = m {
+                        shading::auto::illuminance_scene_tol(&lums, d3(gp[i]), d3(gn[i]), tol_permille as f64 * 1e-3).0
+                    } else {
+                        lums.iter().map(|(l, d)| d * shading::illuminance(m, l, d3(gp[i]), d3(gn[i]))).sum()
+                    }
+                })
+                .collect();
+            let emax = cpu.iter().copied().fold(0.0, f64::max);
+            let (mut worst, mut n) = (0.0f64, 0);
+            for i in 0..e.len() {
+                assert!(e[i].is_finite() && e[i] >= 0.0);
+                if cpu[i] > 1e-3 * emax {
+                    worst = worst.max((e[i] as f64 - cpu[i]).abs() / cpu[i]);
+                    n += 1;
+                }
+            }
+            eprintln!("step {step} {}: worst {worst:.2e} over {n} pixels", m.label());
+            assert!(n > 200, "step {step} {}: {n} lit pixels", m.label());
+            assert!(worst < 5e-3, "step {step} {}: worst {worst}", m.label());
+            match step {
+                0 => first.push(e),
+                2 => assert_eq!(e, first[k], "{}: the scene of both profiles again gives other values", m.label()),
+                _ => {}
+            }
+        }
+    }
+}

@@ -35,8 +35,9 @@ pub const BAND_PIXELS: u32 = 65536;
 /// Vertices per luminaire polygon the GPU accepts (`MAX_VERTS` in common.wgsl).
 pub const MAX_VERTS: usize = 32;
 
-/// The pipeline of `specular-reference`'s frames after the first (entry point `spec_ref_more`).
-const SPEC_REF_MORE: &str = "specular-reference/more";
+/// The pipeline of `specular-reference`'s frames after the first (entry point `spec_ref_more`): under
+/// "KEY/more", KEY its first frame's ([`Renderer::pipeline_key`]).
+const SPEC_REF_MORE: &str = "more";
 
 /// What the display pass shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -184,6 +185,9 @@ pub struct Renderer {
     lum_data: Vec<LumU>,
     lum_src: Vec<Luminaire>,
     auto_filled: bool,
+    /// Whether some luminaire's profile has an axis that is not equidistant: the pipelines are then
+    /// composed with the axis search (shaders::compose's `searched`; [`Renderer::pipeline_key`]).
+    axes_searched: bool,
     n_tris: u32,
     camera: Camera,
     method: Method,
@@ -361,6 +365,7 @@ impl Renderer {
             lum_data: Vec::new(),
             lum_src: Vec::new(),
             auto_filled: false,
+            axes_searched: false,
             n_tris: 0,
             camera: Camera { position: glam::DVec3::new(0.0, 0.0, 1.0), target: glam::DVec3::new(1.0, 0.0, 1.0), up: glam::DVec3::Z, fov_y_deg: 60.0 },
             method: Method::Cubature,
@@ -532,6 +537,8 @@ impl Renderer {
             }
         }
         let (grids, view, axes_view) = Self::make_profiles(&self.device, &self.queue, &only);
+        // (the γ bracket is taken only for ng > 1)
+        self.axes_searched = grids.iter().any(|(_, g)| !(g.c_step > 0.0) || (g.ng > 1 && !(g.g_step > 0.0)));
         let mut data = Vec::with_capacity(lums.len());
         for ((l, d), (layer, g)) in lums.iter().zip(&grids) {
             let mut verts = [[0f32; 4]; MAX_VERTS];
@@ -689,8 +696,15 @@ impl Renderer {
         self.pipeline(m).map(|_| ())
     }
 
+    /// The key of method `m`'s pipelines in `pipelines` for the current luminaires: its label, with
+    /// "/equidistant" where no profile needs the axis search (both kinds stay compiled).
+    fn pipeline_key(&self, m: Method) -> String {
+        if self.axes_searched { m.label() } else { format!("{}/equidistant", m.label()) }
+    }
+
     fn pipeline(&mut self, m: Method) -> Result<&wgpu::ComputePipeline, String> {
-        let key = m.label();
+        let key = self.pipeline_key(m);
+        let searched = self.axes_searched;
         if m.is_specular() && !self.ltc_loaded {
             return Err(format!("{key}: the LTC table is not loaded (public/ltc/ggx.bin)"));
         }
@@ -698,7 +712,7 @@ impl Renderer {
             // its E: auto's own pipelines; its specular passes under key (classify) and "key/entry"
             self.pipeline(Method::Auto { tol_permille })?;
             if !self.pipelines.contains_key(&key) {
-                let src = shaders::compose_auto_ltc(tol_permille as f32 * 1e-3);
+                let src = shaders::compose_auto_ltc(tol_permille as f32 * 1e-3, searched);
                 let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
                 for entry in ["auto_dispatch_args", "auto_ltc_full", "auto_ltc_classify"] {
                     let label = format!("{key}/{entry}");
@@ -708,22 +722,23 @@ impl Renderer {
             }
         }
         if !self.pipelines.contains_key(&key) && m.is_specular() {
-            let src = if m == Method::CubatureLtc { shaders::compose_gloss() } else { shaders::compose_spec_reference() };
+            let src = if m == Method::CubatureLtc { shaders::compose_gloss(searched) } else { shaders::compose_spec_reference(searched) };
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
             if m == Method::CubatureLtc {
                 let p = self.compute_pipeline(&key, &self.gloss_layout, &module, "gloss_main");
                 self.pipelines.insert(key.clone(), p);
             } else {
                 // its first frame under key, the later ones (E re-added, not recomputed;
-                // specular_reference.wgsl) under SPEC_REF_MORE
+                // specular_reference.wgsl) under "key/more"
+                let more_key = format!("{key}/{SPEC_REF_MORE}");
                 let first = self.compute_pipeline(&key, &self.gloss_layout, &module, "spec_ref_main");
-                let more = self.compute_pipeline(SPEC_REF_MORE, &self.gloss_layout, &module, "spec_ref_more");
+                let more = self.compute_pipeline(&more_key, &self.gloss_layout, &module, "spec_ref_more");
                 self.pipelines.insert(key.clone(), first);
-                self.pipelines.insert(SPEC_REF_MORE.to_string(), more);
+                self.pipelines.insert(more_key, more);
             }
         }
         if !self.pipelines.contains_key(&key) && matches!(m, Method::Auto { .. }) {
-            let src = shaders::compose(m)?;
+            let src = shaders::compose(m, searched)?;
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
             // key → auto_classify; the other entry points under "key/entry"
             for entry in ["auto_dispatch_args", "auto_gauss", "auto_clipped", "auto_near", "auto_classify"] {
@@ -733,7 +748,7 @@ impl Renderer {
             }
         }
         if !self.pipelines.contains_key(&key) {
-            let src = shaders::compose(m)?;
+            let src = shaders::compose(m, searched)?;
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
             let p = self.compute_pipeline(&key, &self.illum_layout, &module, "illum_main");
             self.pipelines.insert(key.clone(), p);
@@ -877,7 +892,7 @@ impl Renderer {
         let mut e = common;
         e.push(wgpu::BindGroupEntry { binding: 8, resource: self.auto_args.as_entire_binding() });
         let bg_args = self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("auto+ltc indirect size"), layout: &self.auto_bgl, entries: &e });
-        let key = m.label();
+        let key = self.pipeline_key(m);
         let chunks = self.luminaire_groups();
         let mut y0 = 0;
         while y0 < self.height {
@@ -964,7 +979,9 @@ impl Renderer {
             layout: if gloss { &self.gloss_bgl } else if matches!(m, Method::Auto { .. }) { &self.auto_bgl } else { &self.illum_bgl },
             entries: &entries,
         });
-        let pipeline = &self.pipelines[&m.label()];
+        let key = self.pipeline_key(m);
+        let pipeline = &self.pipelines[&key];
+        let more_key = format!("{key}/{SPEC_REF_MORE}");
         let bg_lists = (matches!(m, Method::Auto { .. })).then(|| {
             let mut e2 = entries.clone();
             e2[8] = wgpu::BindGroupEntry { binding: 8, resource: self.auto_args_spare.as_entire_binding() };
@@ -993,7 +1010,7 @@ impl Renderer {
                     let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("illum") });
                     let (first, last) = (y0 == 0 && ci == 0, timer_end && y0 + rows >= self.height && ci + 1 == chunks.len());
                     if matches!(m, Method::Auto { .. }) {
-                        self.encode_auto(&m.label(), &mut enc, &bg, bg_lists.as_ref().unwrap_or(&bg), rows, first, last);
+                        self.encode_auto(&key, &mut enc, &bg, bg_lists.as_ref().unwrap_or(&bg), rows, first, last);
                         self.queue.submit([enc.finish()]);
                         continue;
                     }
@@ -1004,7 +1021,7 @@ impl Renderer {
                             end_of_pass_write_index: if last { Some(1) } else { None },
                         });
                         let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("illum"), timestamp_writes: tw });
-                        pass.set_pipeline(if m == Method::SpecularReference && done + f > 0 { &self.pipelines[SPEC_REF_MORE] } else { pipeline });
+                        pass.set_pipeline(if m == Method::SpecularReference && done + f > 0 { &self.pipelines[&more_key] } else { pipeline });
                         pass.set_bind_group(0, &bg, &[]);
                         pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
                     }

@@ -9,9 +9,11 @@ pub const AXIS_SEARCH: &str = include_str!("../../shaders/axis_search.wgsl");
 pub const AXIS_SEARCH_UNROLLED: &str = include_str!("../../shaders/axis_search_unrolled.wgsl");
 
 /// common.wgsl with the profile axes' search: the loop, or for the reference pipelines the unrolled
-/// one (axis_search_unrolled.wgsl says why).
-fn common(unrolled: bool) -> String {
-    format!("{COMMON_ONLY}\n{}", if unrolled { AXIS_SEARCH_UNROLLED } else { AXIS_SEARCH })
+/// one (axis_search_unrolled.wgsl says why). `searched`: whether some profile of the scene has an axis
+/// that is not equidistant (`AXES_SEARCHED`; false compiles the search out of the lookup, common.wgsl's
+/// axis_bracket says why).
+fn common(unrolled: bool, searched: bool) -> String {
+    format!("const AXES_SEARCHED: bool = {searched};\n{COMMON_ONLY}\n{}", if unrolled { AXIS_SEARCH_UNROLLED } else { AXIS_SEARCH })
 }
 pub const ILLUM_MAIN: &str = include_str!("../../shaders/illum_main.wgsl");
 pub const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
@@ -78,11 +80,11 @@ fn gloss_material(tri_w: f32) -> vec2f {
 /// The composed WGSL of the `cubature+ltc` pipeline (entry point `gloss_main`): its E is
 /// cubature-adaptive's (`cubature_ltc::Diffuse::Adaptive`), whose file comes in with
 /// `method_illuminance` renamed `adaptive_illuminance` and its level count fixed at the default.
-pub fn compose_gloss() -> String {
+pub fn compose_gloss(searched: bool) -> String {
     let adaptive = CUBATURE_ADAPTIVE.replace("fn method_illuminance(", "fn adaptive_illuminance(").replace("METHOD_VARIANT", "GLOSS_ADAPTIVE_LEVELS");
     format!(
         "{TYPES}\n{}\n{GLOSS_BINDINGS}\nconst GLOSS_ADAPTIVE_LEVELS: u32 = {}u;\n{adaptive}\n{LTC}\n{CUBATURE_LTC}\n{}",
-        common(false),
+        common(false, searched),
         crate::shading::cubature_adaptive::DEFAULT_LEVELS,
         "// cubature_ltc_spec's lazy E: cubature-adaptive's of the query\nfn ltc_lazy_e(li: u32, qy: Query) -> f32 {\n    return ca_query_illuminance(li, qy);\n}\n"
     )
@@ -93,11 +95,11 @@ pub fn compose_gloss() -> String {
 /// gloss_tris 11): `auto`'s composition with the tolerance `tol`, the glossy bindings moved, ltc.wgsl and
 /// cubature_ltc.wgsl, then auto_ltc.wgsl (which gives cubature_ltc_spec its lazy E, auto's). Its E
 /// comes from `auto`'s own pipelines ([`compose`]).
-pub fn compose_auto_ltc(tol: f32) -> String {
+pub fn compose_auto_ltc(tol: f32, searched: bool) -> String {
     let bindings = GLOSS_BINDINGS
         .replace("@group(0) @binding(7) var<storage, read> ltc_table", "@group(0) @binding(10) var<storage, read> ltc_table")
         .replace("@group(0) @binding(8) var<storage, read> gloss_tris", "@group(0) @binding(11) var<storage, read> gloss_tris");
-    format!("{TYPES}\n{}\n{bindings}\nconst AUTO_TOL: f32 = {tol:?};\n{}\n{LTC}\n{CUBATURE_LTC}\n{AUTO}\n{AUTO_LTC}", common(false), auto_tiers())
+    format!("{TYPES}\n{}\n{bindings}\nconst AUTO_TOL: f32 = {tol:?};\n{}\n{LTC}\n{CUBATURE_LTC}\n{AUTO}\n{AUTO_LTC}", common(false, searched), auto_tiers())
 }
 
 /// The two methods auto.wgsl dispatches to, before it: point.wgsl and cubature_adaptive.wgsl with
@@ -110,8 +112,8 @@ fn auto_tiers() -> String {
 
 /// The composed WGSL of the progressive `specular-reference` pipeline (entry point `spec_ref_main`):
 /// reference.wgsl gives its E; it uses ltc.wgsl's helpers, not cubature_ltc.wgsl.
-pub fn compose_spec_reference() -> String {
-    format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = 0u;\n{REFERENCE}\n{GLOSS_BINDINGS}\n{LTC}\n{SPECULAR_REFERENCE}", common(true))
+pub fn compose_spec_reference(searched: bool) -> String {
+    format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = 0u;\n{REFERENCE}\n{GLOSS_BINDINGS}\n{LTC}\n{SPECULAR_REFERENCE}", common(true, searched))
 }
 
 /// Whether the method's estimate is random and accumulates over frames.
@@ -119,20 +121,21 @@ pub fn is_progressive(m: Method) -> bool {
     matches!(m, Method::Mc { .. } | Method::Reference | Method::SpecularReference)
 }
 
-/// The composed WGSL of the method's illuminance pipeline (entry point `illum_main`).
-pub fn compose(m: Method) -> Result<String, String> {
+/// The composed WGSL of the method's illuminance pipeline (entry point `illum_main`); `searched` as
+/// [`common`]'s.
+pub fn compose(m: Method, searched: bool) -> Result<String, String> {
     let (_, src, variant) = method_source(m).ok_or_else(|| format!("method '{}' has no WGSL twin yet", m.name()))?;
     if let Method::Auto { tol_permille } = m {
         // auto.wgsl dispatches to two methods (and its own Gauss rules): [`auto_tiers`]. Its own entry
         // points (auto_classify, auto_dispatch_args, auto_gauss, auto_clipped, auto_near), no illum_main.
         return Ok(format!(
             "{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\nconst AUTO_TOL: f32 = {:?};\n{}\n{src}\n",
-            common(false),
+            common(false, searched),
             tol_permille as f32 * 1e-3,
             auto_tiers()
         ));
     }
-    Ok(format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{src}\n{ILLUM_MAIN}", common(m == Method::Reference)))
+    Ok(format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{src}\n{ILLUM_MAIN}", common(m == Method::Reference, searched)))
 }
 
 /// The composed G-buffer module (entry point `gbuffer_main`).
@@ -145,15 +148,19 @@ pub fn display() -> String {
     format!("{TYPES}\n{DISPLAY}")
 }
 
-/// Every composed module: (name, WGSL), for validation in tests.
+/// Every composed module: (name, WGSL), for validation in tests; the illuminance pipelines in both
+/// variants of [`common`]'s `searched`.
 pub fn all_modules() -> Vec<(String, String)> {
     let mut v = vec![("gbuffer.wgsl".to_string(), gbuffer()), ("display.wgsl".to_string(), display())];
-    v.push(("cubature+ltc (cubature_ltc.wgsl)".to_string(), compose_gloss()));
-    v.push(("specular-reference (specular_reference.wgsl)".to_string(), compose_spec_reference()));
-    v.push(("auto+ltc (auto_ltc.wgsl)".to_string(), compose_auto_ltc(0.01)));
-    for m in Method::all() {
-        if let Ok(s) = compose(m) {
-            v.push((format!("{} ({})", m.name(), method_source(m).map(|x| x.0).unwrap_or("")), s));
+    for searched in [true, false] {
+        let tag = if searched { "" } else { ", equidistant axes" };
+        v.push((format!("cubature+ltc (cubature_ltc.wgsl{tag})"), compose_gloss(searched)));
+        v.push((format!("specular-reference (specular_reference.wgsl{tag})"), compose_spec_reference(searched)));
+        v.push((format!("auto+ltc (auto_ltc.wgsl{tag})"), compose_auto_ltc(0.01, searched)));
+        for m in Method::all() {
+            if let Ok(s) = compose(m, searched) {
+                v.push((format!("{} ({}{tag})", m.name(), method_source(m).map(|x| x.0).unwrap_or("")), s));
+            }
         }
     }
     v
