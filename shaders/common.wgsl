@@ -40,10 +40,10 @@ fn to_local(li: u32, d: vec3f) -> vec3f {
 // (src/gpu/profile.rs, ProfileLayer::bracket).
 // AXES_SEARCHED, a constant of the composition (src/gpu/shaders.rs, `common`), is false when every
 // profile of the scene has equidistant axes (the renderer keeps a pipeline of each kind): the search
-// is then compiled out. A SIMD software rasteriser (lavapipe; SwiftShader in the browser) runs both
-// sides of the `if` under a lane mask, so the search's texture loads cost every lookup even where no
-// lane takes them: without them `point` took 16 ms instead of 24–35, `cubature` 387–410 instead of
-// 503–520 (office-24, 256×144, lavapipe; docs/methods.md, "The intensity lookup").
+// is then compiled out. lavapipe runs both sides of the `if` under a lane mask, so the search's
+// texture loads cost every lookup even where no lane takes them: compiled out, `point` 24–36 → 17–22
+// ms, `cubature` 534–673 → 438–442 (office-24, 256×144; docs/methods.md, "The intensity lookup",
+// where the browser's SwiftShader gains too).
 fn axis_bracket(row: i32, n: u32, start: f32, step: f32, x: f32) -> vec2f {
     if (n < 2u) {
         return vec2f(0.0, 0.0);
@@ -235,8 +235,9 @@ fn make_query(li: u32, point: vec3f, normal: vec3f) -> Query {
     }
     // Drop consecutive (and wrap-around) duplicates; fewer than 3 left: nothing visible. Only a cut
     // polygon can have them (Luminaire::new rejects a vertex that repeats the one before it), so an
-    // uncut one keeps its k = m vertices without the pass: the loop's trip count is 0 then, which a
-    // SIMD software rasteriser skips only where every lane's is (a branch around it would not be).
+    // uncut one keeps its k = m vertices without the pass: its trip count is 0 then, which costs
+    // lavapipe one masked pass of the body instead of k where no lane of the group is cut (an `if`
+    // around the loop would not: both sides of a branch run under the lane mask).
     let tol = 1e-7 * lums[li].extra.z;
     var kk = select(0u, k, !cut);
     let kd = select(0u, k, cut);
