@@ -34,11 +34,33 @@ fn cub_corner(li: u32, qy: Query, x: vec3f) -> CubCorner {
     return o;
 }
 
-// Each corner is looked up once, not once per triangle: the fan's centre q once, every clipped
-// vertex once, carried from one triangle to the next — m + 2 lookups for m triangles instead of 3m
-// (vertex 0 is looked up again for the last triangle), with the same values. One call site in one
-// loop: a SIMD software rasteriser pays for every lookup written in the code (both sides of a branch
-// run), and the shader compiler for every inlined copy.
+// Fan triangle t = (q, clip[t], clip[t + 1 mod m]) with its corners looked up (cq at q, cn, cb).
+fn cub_triangle(qy: Query, m: u32, t: u32, cq: CubCorner, cn: CubCorner, cb: CubCorner, a_inv: f32, nadir: vec3f, tol: f32) -> f32 {
+    if (!(fan_area2(qy.q, m, t, nadir) > tol)) {
+        return 0.0;
+    }
+    let omega = solid_angle(cq.v, cn.v, cb.v);
+    if (!(omega > 0.0)) {
+        return 0.0;
+    }
+    if (METHOD_VARIANT == 0u) {
+        return omega / 3.0 * (cq.i * a_inv / cq.c * cq.k + cn.i * a_inv / cn.c * cn.k + cb.i * a_inv / cb.c * cb.k);
+    } else if (METHOD_VARIANT == 1u) {
+        let lm = (cq.i * a_inv / cq.c + cn.i * a_inv / cn.c + cb.i * a_inv / cb.c) / 3.0;
+        let km = (cq.k + cn.k + cb.k) / 3.0;
+        return omega * lm * km;
+    }
+    let cs = cq.c + cn.c + cb.c;
+    let proj = 0.5 * abs(lambert_edge(cq.v, cn.v, qy.n) + lambert_edge(cn.v, cb.v, qy.n) + lambert_edge(cb.v, cq.v, qy.n));
+    return proj * (cq.i + cn.i + cb.i) * a_inv / cs;
+}
+
+// Each corner is looked up once, not once per triangle: the fan's centre q once and every clipped
+// vertex once, carried from one triangle to the next — m + 1 lookups for m triangles instead of 3m,
+// with the same values; the last triangle (q, clip[m − 1], clip[0]) takes vertex 0's corner from the
+// first, after the loop. One lookup call site in one loop: a SIMD software rasteriser pays for every
+// lookup written in the code (both sides of a branch run), and the shader compiler for every
+// inlined copy (the triangle's arithmetic, without a lookup, is written twice).
 fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f32 {
     let qy = make_query(li, p, n);
     if (!qy.valid || qy.nclip == 0u) {
@@ -49,13 +71,14 @@ fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f
     let m = qy.nclip;
     let tol = fan_tol(li);
     var cq: CubCorner;
+    var c0: CubCorner;
     var ca: CubCorner;
     var e = 0.0;
-    // s = 0: q; s = 1: vertex 0; s ≥ 2: vertex (s − 1) mod m, the far corner of fan triangle s − 2
-    for (var s = 0u; s < m + 2u; s = s + 1u) {
+    // s = 0: q; s ≥ 1: vertex s − 1, the far corner of fan triangle s − 2
+    for (var s = 0u; s < m + 1u; s = s + 1u) {
         var x = qy.q;
         if (s >= 1u) {
-            x = clip[(s - 1u) % m];
+            x = clip[s - 1u];
         }
         let cb = cub_corner(li, qy, x);
         let cn = ca;
@@ -63,27 +86,12 @@ fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f
         if (s == 0u) {
             cq = cb;
         }
-        if (s < 2u) {
-            continue;
+        if (s == 1u) {
+            c0 = cb;
         }
-        if (!(fan_area2(qy.q, m, s - 2u, nadir) > tol)) {
-            continue;
-        }
-        let omega = solid_angle(cq.v, cn.v, cb.v);
-        if (!(omega > 0.0)) {
-            continue;
-        }
-        if (METHOD_VARIANT == 0u) {
-            e = e + omega / 3.0 * (cq.i * a_inv / cq.c * cq.k + cn.i * a_inv / cn.c * cn.k + cb.i * a_inv / cb.c * cb.k);
-        } else if (METHOD_VARIANT == 1u) {
-            let lm = (cq.i * a_inv / cq.c + cn.i * a_inv / cn.c + cb.i * a_inv / cb.c) / 3.0;
-            let km = (cq.k + cn.k + cb.k) / 3.0;
-            e = e + omega * lm * km;
-        } else {
-            let cs = cq.c + cn.c + cb.c;
-            let proj = 0.5 * abs(lambert_edge(cq.v, cn.v, qy.n) + lambert_edge(cn.v, cb.v, qy.n) + lambert_edge(cb.v, cq.v, qy.n));
-            e = e + proj * (cq.i + cn.i + cb.i) * a_inv / cs;
+        if (s >= 2u) {
+            e = e + cub_triangle(qy, m, s - 2u, cq, cn, cb, a_inv, nadir, tol);
         }
     }
-    return e;
+    return e + cub_triangle(qy, m, m - 1u, cq, ca, c0, a_inv, nadir, tol);
 }
