@@ -216,11 +216,12 @@ fn make_query(li: u32, point: vec3f, normal: vec3f) -> Query {
     let m = lums[li].info.w;
     var k = 0u;
     var cut = false; // a vertex below the horizon: the polygon was clipped
+    // (each vertex read and tested once: b and db carried to the next edge as a and da)
+    var a = lums[li].verts[0].xyz;
+    var da = dot(n, a - p);
     for (var i = 0u; i < m; i = i + 1u) {
         let j = select(i + 1u, 0u, i + 1u == m);
-        let a = lums[li].verts[i].xyz;
         let b = lums[li].verts[j].xyz;
-        let da = dot(n, a - p);
         let db = dot(n, b - p);
         cut = cut || da < 0.0;
         if (da >= 0.0) {
@@ -232,6 +233,8 @@ fn make_query(li: u32, point: vec3f, normal: vec3f) -> Query {
             clip[k] = a + (b - a) * t;
             k = k + 1u;
         }
+        a = b;
+        da = db;
     }
     // Drop consecutive (and wrap-around) duplicates; fewer than 3 left: nothing visible. Only a cut
     // polygon can have them (Luminaire::new rejects a vertex that repeats the one before it), so an
