@@ -61,7 +61,7 @@ pub fn compare(r: &mut Renderer, s: &Scene, m: Method, frames: u32, cpu: &dyn Fn
 }
 
 fn cpu_sum(m: Method) -> impl Fn(&Scene, glam::DVec3, glam::DVec3) -> f64 {
-    move |s: &Scene, p, n| s.luminaires.iter().map(|l| l.dimming * shading::illuminance(m, &l.luminaire, p, n)).sum()
+    move |s: &Scene, p, n| cpu_illuminance(s, m, p, n)
 }
 
 #[test]

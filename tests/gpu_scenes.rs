@@ -411,18 +411,7 @@ fn equidistant_and_searched_pipelines_switch() {
             r.set_method(m);
             r.accumulate(1).unwrap();
             let e = pollster::block_on(r.read_illuminance()).unwrap();
-            let lums: Vec<(&polylight::luminaire::Luminaire, f64)> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
-            let cpu: Vec<f64> = (0..e.len())
-                .map(|i| {
-                    if gp[i][3] < 0.0 {
-                        0.0
-                    } else if let Method::Auto { tol_permille } = m {
-                        shading::auto::illuminance_scene_tol(&lums, d3(gp[i]), d3(gn[i]), tol_permille as f64 * 1e-3).0
-                    } else {
-                        lums.iter().map(|(l, d)| d * shading::illuminance(m, l, d3(gp[i]), d3(gn[i]))).sum()
-                    }
-                })
-                .collect();
+            let cpu: Vec<f64> = (0..e.len()).map(|i| if gp[i][3] < 0.0 { 0.0 } else { cpu_illuminance(s, m, d3(gp[i]), d3(gn[i])) }).collect();
             let emax = cpu.iter().copied().fold(0.0, f64::max);
             let (mut worst, mut n) = (0.0f64, 0);
             for i in 0..e.len() {

@@ -50,3 +50,15 @@ pub fn renderer() -> Renderer {
 pub fn d3(p: [f32; 4]) -> DVec3 {
     DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64)
 }
+
+/// The CPU's E at (p, n) from every luminaire of the scene by method `m` (dimming included), as the
+/// GPU sums it: `auto` over the whole scene (its budget is the pixel's), every other method per
+/// luminaire.
+pub fn cpu_illuminance(s: &Scene, m: polylight::shading::Method, p: DVec3, n: DVec3) -> f64 {
+    use polylight::shading::{self, Method};
+    if let Method::Auto { tol_permille } = m {
+        let lums: Vec<_> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+        return shading::auto::illuminance_scene_tol(&lums, p, n, tol_permille as f64 * 1e-3).0;
+    }
+    s.luminaires.iter().map(|l| l.dimming * shading::illuminance(m, &l.luminaire, p, n)).sum()
+}
