@@ -59,27 +59,30 @@ fn auto_bound_at(li: u32, p: vec3f, nu: vec3f, hp: f32, dim: f32) -> f32 {
     return dim * imax * min(1.0, h / dd) / (dd * dd);
 }
 
-// A luminaire's point estimate (dimming included) at p with unit normal nu, or −1 when culled
-// against `sum`: point.wgsl's method_illuminance with the normal normalised by the caller and p's
-// height over the light plane shared by the bound and the guard (the pre-pass runs it for every
-// luminaire and pixel).
+// A luminaire's point estimate (dimming included) at p with unit normal nu, when it is positive and
+// finite; else −B, minus its bound (auto_bound_at, ≤ 0: the classify loop's unlit case needs it, so it
+// is computed once here), or AUTO_CULLED when culled against `sum`: point.wgsl's method_illuminance
+// with the normal normalised by the caller and p's height over the light plane shared by the bound
+// and the guard (the pre-pass runs it for every luminaire and pixel).
+const AUTO_CULLED: f32 = -3.4e38; // below −B for every bound B ≤ 3e38
 fn auto_point(li: u32, p: vec3f, nu: vec3f, sum: f32) -> f32 {
     let dim = lums[li].pos.w;
     if (!(dim > 0.0)) {
-        return -1.0;
+        return AUTO_CULLED;
     }
     let pos = lums[li].pos.xyz;
     let nadir = lums[li].nadir.xyz;
     let hp = dot(p - pos, nadir);
-    if (sum > 0.0 && auto_bound_at(li, p, nu, hp, dim) < AUTO_CULL * sum) {
-        return -1.0;
+    let b = auto_bound_at(li, p, nu, hp, dim);
+    if (sum > 0.0 && b < AUTO_CULL * sum) {
+        return AUTO_CULLED;
     }
     let g = guard_point_at(li, p, nu, hp);
     let e = dim * point_light_at(li, g.xyz, nu, pos, 1.0);
     if (e > 0.0 && e < 3.0e38) {
         return e;
     }
-    return 0.0;
+    return -b;
 }
 
 // Node k of gauss4 (offset from the centroid, weight): c ± α e₁ ± β e₂, ¼ each (shading::auto::gauss4).
@@ -239,8 +242,8 @@ struct AutoWork {
 @group(0) @binding(8) var<storage, read_write> auto_args: array<u32, 12>;
 
 const AUTO_GROUP: u32 = 32u;
-// The pre-pass values e_i of the group's luminaires (−1: culled), per invocation of the 8×8
-// workgroup (workgroup memory: a dynamically indexed private array becomes an if-ladder on lavapipe).
+// The pre-pass values of the group's luminaires (auto_point: e_i, −B or AUTO_CULLED), per invocation
+// of the 8×8 workgroup (workgroup memory: a dynamically indexed private array becomes an if-ladder on lavapipe).
 var<workgroup> auto_e: array<f32, 2048>;
 
 @compute @workgroup_size(8, 8)
@@ -284,20 +287,13 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
     var m5 = 0u;
     for (var i = l0; i < l1; i = i + 1u) {
         let ei = auto_e[lix * AUTO_GROUP + (i - l0)];
-        let dim = lums[i].pos.w;
-        if (ei < 0.0 || !(dim > 0.0)) {
+        if (ei <= AUTO_CULLED) {
             continue;
         }
         // one auto_tier call for both cases (shading::auto::tier, tier_unlit): the relative allowance
-        // is allow/e_i for a lit centre, allow/B for an unlit one
-        var b = 0.0;
-        var a = 0.0;
-        if (ei > 0.0) {
-            a = allow / ei;
-        } else {
-            b = auto_bound_at(i, p, nu, dot(p - lums[i].pos.xyz, lums[i].nadir.xyz), dim);
-            a = allow / max(b, 1e-30);
-        }
+        // is allow/e_i for a lit centre, allow/B for an unlit one (B = −e_i, auto_point)
+        let b = max(-ei, 0.0);
+        let a = allow / select(max(b, 1e-30), ei, ei > 0.0);
         var tier = auto_tier(i, p, a);
         if (!(ei > 0.0)) {
             if (b <= allow) {
