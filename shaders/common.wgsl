@@ -6,7 +6,13 @@
 // The constants and the Frame and Lum structs are in types.wgsl (prepended by the composition).
 
 @group(0) @binding(0) var<uniform> frame: Frame;
-@group(0) @binding(1) var<storage, read> lums: array<Lum>;
+// `lums`, the luminaire records, is declared by the composition (src/gpu/shaders.rs, `common`): a
+// uniform array (binding 12) when the scene has at most LUMS_UNIFORM_CAP luminaires, else the storage
+// array at binding 1. The count lums_len() comes from binding 1's arrayLength in both kinds (never a
+// constant: see lum_count below). Why: on lavapipe (Mesa 22.3) an indexed load from a storage buffer
+// costs several times one from a uniform buffer, and every lookup reads a dozen fields of its
+// record. Measured in office-24 at 256×144 with the same values: `point` 146 → 30 ms, `cubature`
+// 1640 → 540 ms, `auto` 532 → 175 ms (docs/methods.md, "The luminaire records").
 @group(0) @binding(2) var profiles: texture_2d_array<f32>;
 @group(0) @binding(3) var<storage, read> gbuf_pos: array<vec4f>;   // xyz world point; w = reflectance, < 0: no surface
 @group(0) @binding(4) var<storage, read> gbuf_nrm: array<vec4f>;   // xyz unit normal
@@ -23,10 +29,10 @@
 // `specular-reference` frame 5 s (its frame index changes each frame, so not even the cache helped);
 // bounded by arrayLength, which it cannot inline, 15 ms and 0.4 s after the first. Same values.
 fn lum_count() -> u32 {
-    return min(frame.size.z, arrayLength(&lums));
+    return min(frame.size.z, lums_len());
 }
 fn lum_range() -> vec2u {
-    let n = arrayLength(&lums);
+    let n = lums_len();
     return vec2u(min(frame.lrange.x, n), min(frame.lrange.y, n));
 }
 

@@ -15,8 +15,8 @@ fn validate(name: &str, src: &str) {
 
 #[test]
 fn cubature_ltc_wgsl_validates() {
-    for searched in [true, false] {
-        validate("cubature_ltc.wgsl", &shaders::compose_gloss(searched));
+    for kind in shaders::Kind::ALL {
+        validate("cubature_ltc.wgsl", &shaders::compose_gloss(kind));
     }
 }
 

@@ -144,6 +144,60 @@ fn eighty_luminaires_sum_like_the_cpu() {
     assert!(worst < 5e-3, "{worst}");
 }
 
+/// The luminaire records are read from a uniform array up to shaders::LUMS_UNIFORM_CAP luminaires
+/// and from the storage array beyond (shaders::Kind). 64 luminaires (uniform kind) against the CPU,
+/// then the same 64 and a 65th dimmed to 0 (storage kind): the same values bit for bit, for
+/// `point`, `cubature` and `auto` (whose third luminaire group then holds the dimmed one alone).
+#[test]
+fn uniform_and_storage_luminaire_records_agree() {
+    let ph = Arc::new(asymmetric(300.0, 0.3, 0.3));
+    let mut lums = Vec::new();
+    for i in 0..13 {
+        for j in 0..5 {
+            let dim = if lums.len() == 64 { 0.0 } else { 1.0 };
+            lums.push(format!(r#"{{"photometry":"a","position":[{},{},2.7],"c0":[1,{},0],"dimming":{dim}}}"#, 0.25 + 0.45 * i as f64, 0.4 + 0.8 * j as f64, 0.1 * j as f64));
+        }
+    }
+    let json = format!(r#"{{"room":{{"size":[6,4,2.8]}},"luminaires":[{}],"camera":{{"position":[0.2,0.2,1.6],"target":[4,3,0.5]}}}}"#, lums.join(","));
+    let s65 = scene(&json, &[("a", ph)]);
+    assert_eq!(s65.luminaires.len(), polylight::gpu::shaders::LUMS_UNIFORM_CAP + 1);
+    let mut s64 = s65.clone();
+    s64.luminaires.truncate(polylight::gpu::shaders::LUMS_UNIFORM_CAP);
+    let mut r = renderer();
+    r.resize(32, 24).unwrap();
+    let methods = [Method::Point, Method::Cubature, Method::parse("auto").unwrap()];
+    let mut uniform_kind = Vec::new();
+    for (step, s) in [&s64, &s65].into_iter().enumerate() {
+        r.set_scene(s).unwrap();
+        let (gp, gn) = pollster::block_on(r.read_gbuffer_after(&mut |r| r.accumulate(1))).unwrap();
+        for (k, m) in methods.into_iter().enumerate() {
+            r.set_method(m);
+            r.accumulate(1).unwrap();
+            let e = pollster::block_on(r.read_illuminance()).unwrap();
+            assert!(e.iter().all(|v| v.is_finite() && *v >= 0.0), "{}", m.label());
+            if step == 0 {
+                let (mut worst, mut n) = (0.0f64, 0);
+                for i in (0..e.len()).step_by(5) {
+                    if gp[i][3] < 0.0 {
+                        continue;
+                    }
+                    let c = cpu_illuminance(s, m, d3(gp[i]), d3(gn[i]));
+                    if c > 1.0 {
+                        worst = worst.max((e[i] as f64 - c).abs() / c);
+                        n += 1;
+                    }
+                }
+                eprintln!("64 luminaires, {}: worst {worst:.2e} over {n} pixels", m.label());
+                assert!(n > 50, "{}: {n} lit pixels", m.label());
+                assert!(worst < 5e-3, "{}: worst {worst}", m.label());
+                uniform_kind.push(e);
+            } else {
+                assert_eq!(e, uniform_kind[k], "{}: the storage kind gives other values than the uniform kind", m.label());
+            }
+        }
+    }
+}
+
 fn data_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data")
 }

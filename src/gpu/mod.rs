@@ -147,6 +147,9 @@ pub struct Renderer {
     frame_buf: wgpu::Buffer,
     disp_buf: wgpu::Buffer,
     lum_buf: wgpu::Buffer,
+    /// The first [`shaders::LUMS_UNIFORM_CAP`] records of `lum_buf` again, as a uniform buffer
+    /// (binding 12; common.wgsl says why), read by the pipelines of the uniform kind.
+    lum_ubo: wgpu::Buffer,
     tri_buf: wgpu::Buffer,
     profile_view: wgpu::TextureView,
     axes_view: wgpu::TextureView,
@@ -241,7 +244,7 @@ impl Renderer {
     /// [`Renderer::set_ltc_table`]; until then the glossy methods answer an error).
     pub fn with_ltc(device: wgpu::Device, queue: wgpu::Queue, target_format: wgpu::TextureFormat, ltc: Option<&crate::shading::ltc::LtcTable>) -> Renderer {
         let cs = wgpu::ShaderStages::COMPUTE;
-        // Bindings 0–6 are shared by every illuminance pipeline; the glossy ones (issue 7) add 7–9.
+        // Bindings 0–6 and 12 are shared by every illuminance pipeline; the glossy ones (issue 7) add 7–9.
         let illum_entries = [
             uniform_entry(0, cs),
             storage_entry(1, cs, true),
@@ -250,6 +253,7 @@ impl Renderer {
             storage_entry(4, cs, true),
             storage_entry(5, cs, false),
             float_texture_entry(6, cs, wgpu::TextureViewDimension::D2),
+            uniform_entry(12, cs),
         ];
         let illum_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("illum"), entries: &illum_entries });
         let illum_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("illum"), bind_group_layouts: &[Some(&illum_bgl)], immediate_size: 0 });
@@ -317,6 +321,7 @@ impl Renderer {
         let frame_buf = mk("frame", std::mem::size_of::<FrameU>() as u64, wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST);
         let disp_buf = mk("display", std::mem::size_of::<DisplayU>() as u64, wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST);
         let lum_buf = mk("luminaires", std::mem::size_of::<LumU>() as u64, st);
+        let lum_ubo = mk("luminaires (uniform)", (shaders::LUMS_UNIFORM_CAP * std::mem::size_of::<LumU>()) as u64, wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST);
         let tri_buf = mk("triangles", std::mem::size_of::<TriU>() as u64, st);
         let (_, profile_view, axes_view) = Self::make_profiles(&device, &queue, &[]);
         let (gpos, gnrm, accum, ref_accum) = Self::make_pixel_buffers(&device, 1, 1);
@@ -339,6 +344,7 @@ impl Renderer {
             frame_buf,
             disp_buf,
             lum_buf,
+            lum_ubo,
             tri_buf,
             profile_view,
             axes_view,
@@ -573,6 +579,7 @@ impl Renderer {
         });
         self.queue.write_buffer(&self.lum_buf, 0, &bytes);
         self.lum_data = data;
+        self.write_lum_ubo();
         self.lum_src = only;
         self.auto_filled = false;
         if self.method.auto_tolerance().is_some() {
@@ -636,6 +643,7 @@ impl Renderer {
         }
         if !self.lum_data.is_empty() {
             self.queue.write_buffer(&self.lum_buf, 0, bytemuck::cast_slice(&self.lum_data));
+            self.write_lum_ubo();
         }
         self.auto_filled = true;
     }
@@ -697,14 +705,22 @@ impl Renderer {
     }
 
     /// The key of method `m`'s pipelines in `pipelines` for the current luminaires: its label, with
-    /// "/equidistant" where no profile needs the axis search (both kinds stay compiled).
+    /// "/equidistant" where no profile needs the axis search and "/luminaires-in-storage" where the
+    /// scene has more than [`shaders::LUMS_UNIFORM_CAP`] luminaires (every kind stays compiled once
+    /// made).
     fn pipeline_key(&self, m: Method) -> String {
-        if self.axes_searched { m.label() } else { format!("{}/equidistant", m.label()) }
+        let k = self.kind();
+        format!("{}{}{}", m.label(), if k.searched { "" } else { "/equidistant" }, if k.lums_uniform { "" } else { "/luminaires-in-storage" })
+    }
+
+    /// The kind of pipeline the current luminaires need (shaders::Kind).
+    fn kind(&self) -> shaders::Kind {
+        shaders::Kind { searched: self.axes_searched, lums_uniform: self.n_lums as usize <= shaders::LUMS_UNIFORM_CAP }
     }
 
     fn pipeline(&mut self, m: Method) -> Result<&wgpu::ComputePipeline, String> {
         let key = self.pipeline_key(m);
-        let searched = self.axes_searched;
+        let kind = self.kind();
         if m.is_specular() && !self.ltc_loaded {
             return Err(format!("{key}: the LTC table is not loaded (public/ltc/ggx.bin)"));
         }
@@ -712,7 +728,7 @@ impl Renderer {
             // its E: auto's own pipelines; its specular passes under key (classify) and "key/entry"
             self.pipeline(Method::Auto { tol_permille })?;
             if !self.pipelines.contains_key(&key) {
-                let src = shaders::compose_auto_ltc(tol_permille as f32 * 1e-3, searched);
+                let src = shaders::compose_auto_ltc(tol_permille as f32 * 1e-3, kind);
                 let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
                 for entry in ["auto_dispatch_args", "auto_ltc_full", "auto_ltc_classify"] {
                     let label = format!("{key}/{entry}");
@@ -722,7 +738,7 @@ impl Renderer {
             }
         }
         if !self.pipelines.contains_key(&key) && m.is_specular() {
-            let src = if m == Method::CubatureLtc { shaders::compose_gloss(searched) } else { shaders::compose_spec_reference(searched) };
+            let src = if m == Method::CubatureLtc { shaders::compose_gloss(kind) } else { shaders::compose_spec_reference(kind) };
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
             if m == Method::CubatureLtc {
                 let p = self.compute_pipeline(&key, &self.gloss_layout, &module, "gloss_main");
@@ -738,7 +754,7 @@ impl Renderer {
             }
         }
         if !self.pipelines.contains_key(&key) && matches!(m, Method::Auto { .. }) {
-            let src = shaders::compose(m, searched)?;
+            let src = shaders::compose(m, kind)?;
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
             // key → auto_classify; the other entry points under "key/entry"
             for entry in ["auto_dispatch_args", "auto_gauss", "auto_clipped", "auto_near", "auto_classify"] {
@@ -748,7 +764,7 @@ impl Renderer {
             }
         }
         if !self.pipelines.contains_key(&key) {
-            let src = shaders::compose(m, searched)?;
+            let src = shaders::compose(m, kind)?;
             let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
             let p = self.compute_pipeline(&key, &self.illum_layout, &module, "illum_main");
             self.pipelines.insert(key.clone(), p);
@@ -855,7 +871,7 @@ impl Renderer {
         }
     }
 
-    /// Bindings 0–6 of every illuminance pipeline, the accumulator `target` at 5 (common.wgsl).
+    /// Bindings 0–6 and 12 of every illuminance pipeline, the accumulator `target` at 5 (common.wgsl).
     fn illum_entries<'a>(&'a self, target: &'a wgpu::Buffer) -> Vec<wgpu::BindGroupEntry<'a>> {
         vec![
             wgpu::BindGroupEntry { binding: 0, resource: self.frame_buf.as_entire_binding() },
@@ -865,7 +881,16 @@ impl Renderer {
             wgpu::BindGroupEntry { binding: 4, resource: self.gnrm.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 5, resource: target.as_entire_binding() },
             wgpu::BindGroupEntry { binding: 6, resource: wgpu::BindingResource::TextureView(&self.axes_view) },
+            wgpu::BindGroupEntry { binding: 12, resource: self.lum_ubo.as_entire_binding() },
         ]
+    }
+
+    /// Copies the first [`shaders::LUMS_UNIFORM_CAP`] luminaire records into the uniform buffer.
+    fn write_lum_ubo(&self) {
+        let n = self.lum_data.len().min(shaders::LUMS_UNIFORM_CAP);
+        if n > 0 {
+            self.queue.write_buffer(&self.lum_ubo, 0, bytemuck::cast_slice(&self.lum_data[..n]));
+        }
     }
 
     /// `auto+ltc` (deterministic): `auto`'s passes into the accumulator, then per band and group of ≤ 32
@@ -984,7 +1009,9 @@ impl Renderer {
         let more_key = format!("{key}/{SPEC_REF_MORE}");
         let bg_lists = (matches!(m, Method::Auto { .. })).then(|| {
             let mut e2 = entries.clone();
-            e2[8] = wgpu::BindGroupEntry { binding: 8, resource: self.auto_args_spare.as_entire_binding() };
+            for e in e2.iter_mut().filter(|e| e.binding == 8) {
+                *e = wgpu::BindGroupEntry { binding: 8, resource: self.auto_args_spare.as_entire_binding() };
+            }
             self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("auto lists"), layout: &self.auto_bgl, entries: &e2 })
         });
         // The reference pipelines sum one luminaire per dispatch: lavapipe (gallivm) caps every

@@ -8,12 +8,45 @@ pub const COMMON_ONLY: &str = include_str!("../../shaders/common.wgsl");
 pub const AXIS_SEARCH: &str = include_str!("../../shaders/axis_search.wgsl");
 pub const AXIS_SEARCH_UNROLLED: &str = include_str!("../../shaders/axis_search_unrolled.wgsl");
 
-/// common.wgsl with the profile axes' search: the loop, or for the reference pipelines the unrolled
-/// one (axis_search_unrolled.wgsl says why). `searched`: whether some profile of the scene has an axis
-/// that is not equidistant (`AXES_SEARCHED`; false compiles the search out of the lookup, common.wgsl's
-/// axis_bracket says why).
-fn common(unrolled: bool, searched: bool) -> String {
-    format!("const AXES_SEARCHED: bool = {searched};\n{COMMON_ONLY}\n{}", if unrolled { AXIS_SEARCH_UNROLLED } else { AXIS_SEARCH })
+/// The luminaire records a uniform array can hold (common.wgsl's `lums`): 64 records of 896 bytes,
+/// 57 344 bytes, within WebGPU's default uniform binding size of 65 536. Scenes with more use the
+/// storage kind ([`Kind::lums_uniform`]).
+pub const LUMS_UNIFORM_CAP: usize = 64;
+
+/// The two choices every illuminance module is composed with (the renderer keeps a pipeline of each
+/// kind it met, `Renderer::pipeline_key`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Kind {
+    /// Some profile of the scene has an axis that is not equidistant (`AXES_SEARCHED`; false compiles
+    /// the search out of the lookup, common.wgsl's axis_bracket says why).
+    pub searched: bool,
+    /// The luminaire records are read from the uniform array at binding 12 (at most
+    /// [`LUMS_UNIFORM_CAP`] luminaires), else from the storage array at binding 1 (common.wgsl says
+    /// why).
+    pub lums_uniform: bool,
+}
+
+impl Kind {
+    /// Every kind, for validation in tests.
+    pub const ALL: [Kind; 4] = [
+        Kind { searched: true, lums_uniform: true },
+        Kind { searched: false, lums_uniform: true },
+        Kind { searched: true, lums_uniform: false },
+        Kind { searched: false, lums_uniform: false },
+    ];
+}
+
+/// common.wgsl with the luminaire records' declaration and the profile axes' search: the loop, or for
+/// the reference pipelines the unrolled one (axis_search_unrolled.wgsl says why).
+fn common(unrolled: bool, kind: Kind) -> String {
+    let lums = if kind.lums_uniform {
+        format!(
+            "@group(0) @binding(1) var<storage, read> lums_count_src: array<Lum>;\n@group(0) @binding(12) var<uniform> lums: array<Lum, {LUMS_UNIFORM_CAP}>;\nfn lums_len() -> u32 {{\n    return min(arrayLength(&lums_count_src), {LUMS_UNIFORM_CAP}u);\n}}"
+        )
+    } else {
+        "@group(0) @binding(1) var<storage, read> lums: array<Lum>;\nfn lums_len() -> u32 {\n    return arrayLength(&lums);\n}".to_string()
+    };
+    format!("const AXES_SEARCHED: bool = {};\n{COMMON_ONLY}\n{lums}\n{}", kind.searched, if unrolled { AXIS_SEARCH_UNROLLED } else { AXIS_SEARCH })
 }
 pub const ILLUM_MAIN: &str = include_str!("../../shaders/illum_main.wgsl");
 pub const GBUFFER: &str = include_str!("../../shaders/gbuffer.wgsl");
@@ -80,11 +113,11 @@ fn gloss_material(tri_w: f32) -> vec2f {
 /// The composed WGSL of the `cubature+ltc` pipeline (entry point `gloss_main`): its E is
 /// cubature-adaptive's (`cubature_ltc::Diffuse::Adaptive`), whose file comes in with
 /// `method_illuminance` renamed `adaptive_illuminance` and its level count fixed at the default.
-pub fn compose_gloss(searched: bool) -> String {
+pub fn compose_gloss(kind: Kind) -> String {
     let adaptive = CUBATURE_ADAPTIVE.replace("fn method_illuminance(", "fn adaptive_illuminance(").replace("METHOD_VARIANT", "GLOSS_ADAPTIVE_LEVELS");
     format!(
         "{TYPES}\n{}\n{GLOSS_BINDINGS}\nconst GLOSS_ADAPTIVE_LEVELS: u32 = {}u;\n{adaptive}\n{LTC}\n{CUBATURE_LTC}\n{}",
-        common(false, searched),
+        common(false, kind),
         crate::shading::cubature_adaptive::DEFAULT_LEVELS,
         "// cubature_ltc_spec's lazy E: cubature-adaptive's of the query\nfn ltc_lazy_e(li: u32, qy: Query) -> f32 {\n    return ca_query_illuminance(li, qy);\n}\n"
     )
@@ -95,11 +128,11 @@ pub fn compose_gloss(searched: bool) -> String {
 /// gloss_tris 11): `auto`'s composition with the tolerance `tol`, the glossy bindings moved, ltc.wgsl and
 /// cubature_ltc.wgsl, then auto_ltc.wgsl (which gives cubature_ltc_spec its lazy E, auto's). Its E
 /// comes from `auto`'s own pipelines ([`compose`]).
-pub fn compose_auto_ltc(tol: f32, searched: bool) -> String {
+pub fn compose_auto_ltc(tol: f32, kind: Kind) -> String {
     let bindings = GLOSS_BINDINGS
         .replace("@group(0) @binding(7) var<storage, read> ltc_table", "@group(0) @binding(10) var<storage, read> ltc_table")
         .replace("@group(0) @binding(8) var<storage, read> gloss_tris", "@group(0) @binding(11) var<storage, read> gloss_tris");
-    format!("{TYPES}\n{}\n{bindings}\nconst AUTO_TOL: f32 = {tol:?};\n{}\n{LTC}\n{CUBATURE_LTC}\n{AUTO}\n{AUTO_LTC}", common(false, searched), auto_tiers())
+    format!("{TYPES}\n{}\n{bindings}\nconst AUTO_TOL: f32 = {tol:?};\n{}\n{LTC}\n{CUBATURE_LTC}\n{AUTO}\n{AUTO_LTC}", common(false, kind), auto_tiers())
 }
 
 /// The two methods auto.wgsl dispatches to, before it: point.wgsl and cubature_adaptive.wgsl with
@@ -112,8 +145,8 @@ fn auto_tiers() -> String {
 
 /// The composed WGSL of the progressive `specular-reference` pipeline (entry point `spec_ref_main`):
 /// reference.wgsl gives its E; it uses ltc.wgsl's helpers, not cubature_ltc.wgsl.
-pub fn compose_spec_reference(searched: bool) -> String {
-    format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = 0u;\n{REFERENCE}\n{GLOSS_BINDINGS}\n{LTC}\n{SPECULAR_REFERENCE}", common(true, searched))
+pub fn compose_spec_reference(kind: Kind) -> String {
+    format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = 0u;\n{REFERENCE}\n{GLOSS_BINDINGS}\n{LTC}\n{SPECULAR_REFERENCE}", common(true, kind))
 }
 
 /// Whether the method's estimate is random and accumulates over frames.
@@ -121,21 +154,21 @@ pub fn is_progressive(m: Method) -> bool {
     matches!(m, Method::Mc { .. } | Method::Reference | Method::SpecularReference)
 }
 
-/// The composed WGSL of the method's illuminance pipeline (entry point `illum_main`); `searched` as
-/// [`common`]'s.
-pub fn compose(m: Method, searched: bool) -> Result<String, String> {
+/// The composed WGSL of the method's illuminance pipeline (entry point `illum_main`) of the given
+/// kind.
+pub fn compose(m: Method, kind: Kind) -> Result<String, String> {
     let (_, src, variant) = method_source(m).ok_or_else(|| format!("method '{}' has no WGSL twin yet", m.name()))?;
     if let Method::Auto { tol_permille } = m {
         // auto.wgsl dispatches to two methods (and its own Gauss rules): [`auto_tiers`]. Its own entry
         // points (auto_classify, auto_dispatch_args, auto_gauss, auto_clipped, auto_near), no illum_main.
         return Ok(format!(
             "{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\nconst AUTO_TOL: f32 = {:?};\n{}\n{src}\n",
-            common(false, searched),
+            common(false, kind),
             tol_permille as f32 * 1e-3,
             auto_tiers()
         ));
     }
-    Ok(format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{src}\n{ILLUM_MAIN}", common(m == Method::Reference, searched)))
+    Ok(format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{src}\n{ILLUM_MAIN}", common(m == Method::Reference, kind)))
 }
 
 /// The composed G-buffer module (entry point `gbuffer_main`).
@@ -148,17 +181,17 @@ pub fn display() -> String {
     format!("{TYPES}\n{DISPLAY}")
 }
 
-/// Every composed module: (name, WGSL), for validation in tests; the illuminance pipelines in both
-/// variants of [`common`]'s `searched`.
+/// Every composed module: (name, WGSL), for validation in tests; the illuminance pipelines in every
+/// [`Kind`].
 pub fn all_modules() -> Vec<(String, String)> {
     let mut v = vec![("gbuffer.wgsl".to_string(), gbuffer()), ("display.wgsl".to_string(), display())];
-    for searched in [true, false] {
-        let tag = if searched { "" } else { ", equidistant axes" };
-        v.push((format!("cubature+ltc (cubature_ltc.wgsl{tag})"), compose_gloss(searched)));
-        v.push((format!("specular-reference (specular_reference.wgsl{tag})"), compose_spec_reference(searched)));
-        v.push((format!("auto+ltc (auto_ltc.wgsl{tag})"), compose_auto_ltc(0.01, searched)));
+    for kind in Kind::ALL {
+        let tag = format!("{}{}", if kind.searched { "" } else { ", equidistant axes" }, if kind.lums_uniform { "" } else { ", luminaires in storage" });
+        v.push((format!("cubature+ltc (cubature_ltc.wgsl{tag})"), compose_gloss(kind)));
+        v.push((format!("specular-reference (specular_reference.wgsl{tag})"), compose_spec_reference(kind)));
+        v.push((format!("auto+ltc (auto_ltc.wgsl{tag})"), compose_auto_ltc(0.01, kind)));
         for m in Method::all() {
-            if let Ok(s) = compose(m, searched) {
+            if let Ok(s) = compose(m, kind) {
                 v.push((format!("{} ({}{tag})", m.name(), method_source(m).map(|x| x.0).unwrap_or("")), s));
             }
         }
