@@ -245,8 +245,9 @@ fn make_query(li: u32, point: vec3f, normal: vec3f) -> Query {
     // Drop consecutive (and wrap-around) duplicates; fewer than 3 left: nothing visible. Only a cut
     // polygon can have them (Luminaire::new rejects a vertex that repeats the one before it), so an
     // uncut one keeps its k = m vertices without the pass: its trip count is 0 then, which costs
-    // lavapipe one masked pass of the body instead of k where no lane of the group is cut (an `if`
-    // around the loop would not: both sides of a branch run under the lane mask).
+    // lavapipe one masked pass of the body instead of k where no lane of the group is cut (lavapipe
+    // skips a branch only where no lane of the group takes it: docs/methods.md, "The luminaire
+    // records").
     let tol = 1e-7 * lums[li].extra.z;
     var kk = select(0u, k, !cut);
     let kd = select(0u, k, cut);
