@@ -1,6 +1,7 @@
 //! Wall time per frame of `point`, `cubature`, `cubature+ltc`, `cubature-adaptive:1`, `auto` and `auto+ltc` in the glossy office
 //! (public/scenes/office_glossy.json), interleaved so that the machine's load hits them alike.
-//! cargo run --release --example ltc_gpu_speed [W H ROUNDS]
+//! cargo run --release --example ltc_gpu_speed [W H ROUNDS]; with OFFICE24=1 the same room with 24
+//! luminaires (the bench's `office-glossy-24`).
 use polylight::gpu::{Renderer, native};
 use polylight::scene::Scene;
 use polylight::shading::Method;
@@ -10,7 +11,10 @@ fn main() {
     let a: Vec<String> = std::env::args().collect();
     let (w, h, rounds) = if a.len() >= 4 { (a[1].parse().unwrap(), a[2].parse().unwrap(), a[3].parse().unwrap()) } else { (256u32, 144u32, 5usize) };
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
-    let sc = Scene::load(&root.join("public/scenes/office_glossy.json")).unwrap();
+    let mut sc = Scene::load(&root.join("public/scenes/office_glossy.json")).unwrap();
+    if std::env::var("OFFICE24").is_ok_and(|v| v == "1") {
+        sc = polylight::bench::run::office24(&sc);
+    }
     let (device, queue, desc) = native::headless_device().unwrap();
     println!("adapter {desc}, {w}x{h}, {} luminaires", sc.luminaires.len());
     let mut r = Renderer::new(device, queue, wgpu::TextureFormat::Rgba8Unorm);

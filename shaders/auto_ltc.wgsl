@@ -115,10 +115,7 @@ struct AutoLtcPix {
     ok: bool,
     p: vec3f,
     n: vec3f,
-    vn: vec3f,
-    t1: vec3f,
-    t2: vec3f,
-    cell: LtcCell,
+    v: LtcView,
     det: f32,
     rough: f32,
     f0: f32,
@@ -143,27 +140,17 @@ fn auto_ltc_pixel(idx: u32) -> AutoLtcPix {
     if (!(o.f0 > 0.0)) {
         return o;
     }
-    let vw = frame.cam_pos.xyz - o.p;
-    let vl = length(vw);
-    if (!(vl > 0.0)) {
+    o.v = ltc_view(o.p, o.n, frame.cam_pos.xyz, o.rough);
+    if (!o.v.ok) {
         return o;
     }
-    o.vn = vw / vl;
-    let cos_v = dot(o.n, o.vn);
-    if (!(cos_v > 0.0)) {
-        return o;
-    }
-    let fr = ltc_view_frame(o.n, o.vn);
-    o.t1 = fr[0];
-    o.t2 = fr[1];
-    o.cell = ltc_lookup(cos_v, o.rough);
-    o.det = abs(determinant(o.cell.minv));
+    o.det = abs(determinant(o.v.cell.minv));
     o.ok = true;
     return o;
 }
 
 fn auto_ltc_candidate(li: u32, x: AutoLtcPix) -> vec2f {
-    return auto_ltc_point(li, guard_point(li, x.p, x.n).xyz, x.n, x.vn, x.t1, x.t2, x.cell, x.det, x.f0);
+    return auto_ltc_point(li, guard_point(li, x.p, x.n).xyz, x.n, x.v.vn, x.v.t1, x.v.t2, x.v.cell, x.det, x.f0);
 }
 
 // Execution: after auto's passes have put E into `accum`, per band of rows and group of ≤ 32
@@ -173,8 +160,13 @@ fn auto_ltc_candidate(li: u32, x: AutoLtcPix) -> vec2f {
 // list (auto's work buffer: its first list), which auto's own auto_dispatch_args turns into an indirect size and
 // auto_ltc_full evaluates with cubature+ltc's specular term — a list, not a branch, for the reason
 // auto.wgsl gives (a SIMD rasteriser pays for the dear branch in every lane of a group).
+// The group's point candidates (S, error) of the first loop, per invocation of the 8×8 workgroup, for
+// the second (as auto_classify's auto_e: workgroup memory, 16 KiB, WebGPU's default limit exactly):
+// each candidate is computed once, not again after the allowance is known.
+var<workgroup> auto_ltc_c: array<vec2f, 2048>;
+
 @compute @workgroup_size(8, 8)
-fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u) {
+fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_index) lix: u32) {
     let pix = surface_pixel(gid);
     if (pix < 0) {
         return;
@@ -185,22 +177,25 @@ fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let nlum = lum_count();
+    let lr = lum_range();
+    let l0 = lr.x;
+    let l1 = min(lr.y, l0 + AUTO_GROUP);
     var l_hat = x.albedo * max(accum[idx], 0.0) / 3.141592653589793;
     for (var li = 0u; li < nlum; li = li + 1u) {
         let c = auto_ltc_candidate(li, x);
+        if (li >= l0 && li < l1) {
+            auto_ltc_c[lix * AUTO_GROUP + (li - l0)] = c;
+        }
         if (c.y >= 0.0 && c.x < 3.0e38) {
             l_hat = l_hat + lums[li].pos.w * c.x;
         }
     }
     let allowance = AUTO_TOL * l_hat / sqrt(f32(max(nlum, 1u)));
-    let lr = lum_range();
-    let l0 = lr.x;
-    let l1 = min(lr.y, l0 + AUTO_GROUP);
     var s = 0.0;
     var mask = 0u;
     for (var li = l0; li < l1; li = li + 1u) {
         let dim = lums[li].pos.w;
-        let c = auto_ltc_candidate(li, x);
+        let c = auto_ltc_c[lix * AUTO_GROUP + (li - l0)];
         if (c.y >= 0.0 && dim * c.y <= allowance) {
             if (c.x > 0.0 && c.x < 3.0e38) {
                 s = s + dim * c.x;
@@ -232,7 +227,6 @@ fn auto_ltc_full(@builtin(global_invocation_id) gid: vec3u) {
     if (!x.ok) {
         return;
     }
-    let eye = frame.cam_pos.xyz;
     var s = 0.0;
     var mask = it.y;
     loop {
@@ -244,7 +238,7 @@ fn auto_ltc_full(@builtin(global_invocation_id) gid: vec3u) {
         let li = frame.lrange.x + bi;
         let qy = make_query(li, x.p, x.n);
         if (qy.valid && qy.nclip > 0u) {
-            let v = cubature_ltc_spec(li, qy, x.p, eye, x.rough, x.f0, -1.0);
+            let v = cubature_ltc_spec(li, qy, x.v, x.f0, -1.0);
             if (v > 0.0 && v < 3.0e38) {
                 s = s + v * lums[li].pos.w;
             }

@@ -17,7 +17,7 @@ struct GlossOut {
     spec: f32,  // specular luminance (cd/m²)
 };
 
-fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) -> GlossOut {
+fn cubature_ltc(li: u32, p: vec3f, n: vec3f, lv: LtcView, f0: f32) -> GlossOut {
     var out: GlossOut;
     out.e = 0.0;
     out.spec = 0.0;
@@ -29,46 +29,37 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32) ->
     }
     let e = ca_query_illuminance(li, qy);
     out.e = e;
-    // A matte point (F₀ = 0) has no specular term.
-    if (!(f0 > 0.0)) {
+    // A matte point (F₀ = 0) has no specular term, nor one seen from behind.
+    if (!(f0 > 0.0) || !lv.ok) {
         return out;
     }
-    out.spec = cubature_ltc_spec(li, qy, p, eye, rough, f0, e);
+    out.spec = cubature_ltc_spec(li, qy, lv, f0, e);
     return out;
 }
 
-// The specular term of a valid query with clipped polygon (in `clip`) for F₀ > 0; `e` its E, or < 0:
+// The specular term of a valid query with clipped polygon (in `clip`) for F₀ > 0, seen as the pixel's
+// LtcView lv (ok, from the query's unit normal); `e` its E, or < 0:
 // the E of the composition's `ltc_lazy_e` (cubature+ltc: cubature-adaptive's, the same value; auto+ltc:
 // auto's) is then computed only where the estimate needs L̄, in the fallback
 // (cubature_ltc::specular_lazy).
-fn cubature_ltc_spec(li: u32, qy: Query, p: vec3f, eye: vec3f, rough: f32, f0: f32, e_in: f32) -> f32 {
+fn cubature_ltc_spec(li: u32, qy: Query, lv: LtcView, f0: f32, e_in: f32) -> f32 {
     var e = e_in;
     let nadir = lums[li].nadir.xyz;
     let a_inv = 1.0 / lums[li].nadir.w;
     let m = qy.nclip;
-    let vw = eye - p;
-    let vl = length(vw);
-    if (!(vl > 0.0)) {
-        return 0.0;
-    }
-    let vn = vw / vl;
-    let cos_v = dot(qy.n, vn);
-    if (!(cos_v > 0.0)) {
-        return 0.0;
-    }
-    let fr = ltc_view_frame(qy.n, vn);
-    let t1 = fr[0];
-    let t2 = fr[1];
+    let vn = lv.vn;
+    let t1 = lv.t1;
+    let t2 = lv.t2;
     for (var i = 0u; i < m; i = i + 1u) {
         let d = clip[i] - qy.p;
         ltc_poly[i] = vec3f(dot(d, t1), dot(d, t2), dot(d, qy.n));
     }
-    let cell = ltc_lookup(cos_v, rough);
+    let cell = lv.cell;
     let ff = ltc_integrate(cell.minv, m);
     if (!(ff > 0.0)) {
         return 0.0;
     }
-    let mm = ltc_inverse(cell.minv);
+    let mm = lv.m;
     let pos = lums[li].pos.xyz;
     // Lobe samples: the LTC_LOBE_GRID² directions M·ω_o of the stratified grid on Malley's disk that
     // meet the clipped polygon; the mean of L·F over them.
@@ -178,14 +169,6 @@ fn cubature_ltc_spec(li: u32, qy: Query, p: vec3f, eye: vec3f, rough: f32, f0: f
     return (u * lbar + (1.0 - u) * lrp) * max(mag, 0.0) * ff;
 }
 
-fn ltc_inverse(a: mat3x3f) -> mat3x3f {
-    let c0 = cross(a[1], a[2]);
-    let c1 = cross(a[2], a[0]);
-    let c2 = cross(a[0], a[1]);
-    let det = dot(a[0], c0);
-    return transpose(mat3x3f(c0, c1, c2)) * (1.0 / det);
-}
-
 // Entry point of the `cubature+ltc` pipeline (src/gpu/mod.rs composes COMMON, the bindings below'
 // declarations, ltc.wgsl and this file): per pixel, Σ over luminaires (× dimming) of the cubature's
 // E into `accum` (lux, as every method) and of the specular luminance into `spec_accum` (cd/m²), with
@@ -204,12 +187,18 @@ fn gloss_main(@builtin(global_invocation_id) gid: vec3u) {
     let mat = gloss_material(gn.w);
     let rough = mat.x;
     let f0 = mat.y;
-    let eye = frame.cam_pos.xyz;
+    // The view, once per pixel, from the unit normal every luminaire's make_query computes alike.
+    let nl = length(n);
+    var lv: LtcView;
+    lv.ok = false;
+    if (nl > 0.0) {
+        lv = ltc_view(p, n / nl, frame.cam_pos.xyz, rough);
+    }
     var e = 0.0;
     var s = 0.0;
     let nlum = lum_count();
     for (var li = 0u; li < nlum; li = li + 1u) {
-        let g = cubature_ltc(li, p, n, eye, rough, f0);
+        let g = cubature_ltc(li, p, n, lv, f0);
         let dim = lums[li].pos.w;
         if (g.e > 0.0 && g.e < 3.0e38) {
             e = e + g.e * dim;

@@ -104,6 +104,52 @@ fn ltc_fresnel_schlick(f0: f32, c: f32) -> f32 {
     return f0 + (1.0 - f0) * m2 * m2 * m;
 }
 
+// The inverse of a 3×3 matrix by its cofactors (glam's DMat3::inverse): M = (M⁻¹)⁻¹ from the cell.
+fn ltc_inverse(a: mat3x3f) -> mat3x3f {
+    let c0 = cross(a[1], a[2]);
+    let c1 = cross(a[2], a[0]);
+    let c2 = cross(a[0], a[1]);
+    let det = dot(a[0], c0);
+    return transpose(mat3x3f(c0, c1, c2)) * (1.0 / det);
+}
+
+// A pixel's view in the LTC's terms: the unit view vn, the view frame (t1, t2, n), the table's cell
+// for (cos θ_v, roughness) and its M = (M⁻¹)⁻¹. None of it depends on the luminaire, so a pixel
+// computes it once (ltc_view) and every luminaire's specular term reuses it — the cell's eight
+// storage reads and the inverse were per luminaire and pixel before. ok = false where the eye is on or
+// behind the surface (no specular term).
+struct LtcView {
+    ok: bool,
+    vn: vec3f,
+    t1: vec3f,
+    t2: vec3f,
+    cell: LtcCell,
+    m: mat3x3f,
+};
+
+// The view of the point p with unit normal n (as make_query normalises it) from the eye.
+fn ltc_view(p: vec3f, n: vec3f, eye: vec3f, rough: f32) -> LtcView {
+    var o: LtcView;
+    o.ok = false;
+    let vw = eye - p;
+    let vl = length(vw);
+    if (!(vl > 0.0)) {
+        return o;
+    }
+    o.vn = vw / vl;
+    let cos_v = dot(n, o.vn);
+    if (!(cos_v > 0.0)) {
+        return o;
+    }
+    let fr = ltc_view_frame(n, o.vn);
+    o.t1 = fr[0];
+    o.t2 = fr[1];
+    o.cell = ltc_lookup(cos_v, rough);
+    o.m = ltc_inverse(o.cell.minv);
+    o.ok = true;
+    return o;
+}
+
 // The shading frame (t1, t2) with the view in the t1–n plane (ggx::view_frame).
 fn ltc_view_frame(n: vec3f, v: vec3f) -> mat2x3f {
     let t = v - n * dot(v, n);
