@@ -44,10 +44,15 @@ struct CaTri {
 };
 
 var<private> ca_tris: array<CaTri, 24>;
-// Per clipped vertex: its direction, (L, c), and the radial edge term q→v (term, angle).
-var<private> ca_nu: array<vec3f, 34>;
-var<private> ca_nl: array<vec2f, 34>;
-var<private> ca_rad: array<vec2f, 34>;
+// A clipped vertex's node: its direction u, (L, c), and the radial edge term q→v (term, angle). The
+// fan loop carries the nodes of its triangle's two vertices from one step to the next (as cubature.wgsl
+// does its corners) instead of keeping them in private arrays: lavapipe lowers a dynamically indexed
+// private array to an if-ladder over all its elements at every access.
+struct CaNode {
+    u: vec3f,
+    l: vec2f,
+    rad: vec2f,
+};
 var<private> ca_mid_u: array<vec3f, 16>;
 var<private> ca_mid_l: array<vec2f, 16>;
 
@@ -164,6 +169,23 @@ fn method_illuminance(li: u32, p: vec3f, n: vec3f, rng: ptr<function, u32>) -> f
     return ca_query_illuminance(li, make_query(li, p, n));
 }
 
+// The node of clipped vertex k (q's own (L, c) where the vertex is q), counting its lookup.
+fn ca_node(li: u32, qy: Query, uq: vec3f, lq: vec2f, k: u32, lookups: ptr<function, u32>) -> CaNode {
+    var o: CaNode;
+    let x = clip[k];
+    o.u = ca_dir(qy.p, x);
+    if (all(x == qy.q)) {
+        o.l = lq;
+    } else if (any(o.u != vec3f(0.0, 0.0, 0.0))) {
+        o.l = ca_look(li, o.u);
+        *lookups = *lookups + 1u;
+    } else {
+        o.l = vec2f(0.0, 0.0);
+    }
+    o.rad = ca_edge(uq, o.u, qy.n);
+    return o;
+}
+
 // E of a prepared query (make_query; its clipped polygon in `clip`): cubature+ltc shares the query.
 fn ca_query_illuminance(li: u32, qy: Query) -> f32 {
     if (!qy.valid || qy.nclip == 0u) {
@@ -179,18 +201,13 @@ fn ca_query_illuminance(li: u32, qy: Query) -> f32 {
         lq = ca_look(li, uq);
         lookups = 1u;
     }
-    for (var i = 0u; i < m; i = i + 1u) {
-        let u = ca_dir(qy.p, clip[i]);
-        ca_nu[i] = u;
-        if (all(clip[i] == qy.q)) {
-            ca_nl[i] = lq;
-        } else if (any(u != vec3f(0.0, 0.0, 0.0))) {
-            ca_nl[i] = ca_look(li, u);
-            lookups = lookups + 1u;
-        } else {
-            ca_nl[i] = vec2f(0.0, 0.0);
-        }
-        ca_rad[i] = ca_edge(uq, u, qy.n);
+    // the nodes of vertex 0 (kept for the last triangle) and of the current triangle's two vertices;
+    // each vertex's node is made once, in vertex order (the lookups' count is the CPU's)
+    let first = ca_node(li, qy, uq, lq, 0u, &lookups);
+    var cur = first;
+    var nxt = first;
+    if (m > 1u) {
+        nxt = ca_node(li, qy, uq, lq, 1u, &lookups);
     }
     // the list ca_tris[0, nt) and the sum `done` of the triangles made final (CPU step 3)
     // (Both loops below stop when the list is full and evict outside: on a SIMD rasteriser that runs
@@ -205,20 +222,27 @@ fn ca_query_illuminance(li: u32, qy: Query) -> f32 {
             if (i >= m) {
                 break;
             }
-            let j = select(i + 1u, 0u, i + 1u == m);
             if (fan_area2(qy.q, m, i, nadir) > tol) {
                 if (nt >= CA_MAX_ACTIVE) {
                     break; // full: evict below, then this triangle again
                 }
-                let b = ca_edge(ca_nu[i], ca_nu[j], qy.n);
-                let tr = ca_finish(CaTri(uq, ca_nu[i], ca_nu[j], vec3f(lq.x, ca_nl[i].x, ca_nl[j].x), vec3f(lq.y, ca_nl[i].y, ca_nl[j].y),
-                    vec3f(ca_rad[i].x, b.x, -ca_rad[j].x), vec3f(ca_rad[i].y, b.y, ca_rad[j].y), 0.0, 0.0), qy.n);
+                let b = ca_edge(cur.u, nxt.u, qy.n);
+                let tr = ca_finish(CaTri(uq, cur.u, nxt.u, vec3f(lq.x, cur.l.x, nxt.l.x), vec3f(lq.y, cur.l.y, nxt.l.y),
+                    vec3f(cur.rad.x, b.x, -nxt.rad.x), vec3f(cur.rad.y, b.y, nxt.rad.y), 0.0, 0.0), qy.n);
                 e0 = e0 + tr.est;
                 fan = fan + 1u;
                 ca_tris[nt] = tr;
                 nt = nt + 1u;
             }
             i = i + 1u;
+            if (i < m) {
+                cur = nxt;
+                if (i + 1u == m) {
+                    nxt = first;
+                } else {
+                    nxt = ca_node(li, qy, uq, lq, i + 1u, &lookups);
+                }
+            }
         }
         if (i >= m) {
             break;
