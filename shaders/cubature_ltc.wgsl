@@ -37,6 +37,11 @@ fn cubature_ltc(li: u32, p: vec3f, n: vec3f, lv: LtcView, f0: f32) -> GlossOut {
     return out;
 }
 
+// d in the view frame (t1, t2, n).
+fn ltc_local(d: vec3f, t1: vec3f, t2: vec3f, n: vec3f) -> vec3f {
+    return vec3f(dot(d, t1), dot(d, t2), dot(d, n));
+}
+
 // The specular term of a valid query with clipped polygon (in `clip`) for F₀ > 0, seen as the pixel's
 // LtcView lv (ok, from the query's unit normal); `e` its E, or < 0:
 // the E of the composition's `ltc_lazy_e` (cubature+ltc: cubature-adaptive's, the same value; auto+ltc:
@@ -50,12 +55,22 @@ fn cubature_ltc_spec(li: u32, qy: Query, lv: LtcView, f0: f32, e_in: f32) -> f32
     let vn = lv.vn;
     let t1 = lv.t1;
     let t2 = lv.t2;
-    for (var i = 0u; i < m; i = i + 1u) {
-        let d = clip[i] - qy.p;
-        ltc_poly[i] = vec3f(dot(d, t1), dot(d, t2), dot(d, qy.n));
-    }
     let cell = lv.cell;
-    let ff = ltc_integrate(cell.minv, m);
+    // ∫_P D dω of the clipped polygon in the view frame, its vertices streamed (ltc.wgsl)
+    var acc = ltc_sum_new();
+    if (m >= 3u) {
+        let v0 = ltc_transform(cell.minv, ltc_local(clip[0] - qy.p, t1, t2, qy.n));
+        var a = v0;
+        for (var i = 0u; i < m; i = i + 1u) {
+            var b = v0;
+            if (i + 1u < m) {
+                b = ltc_transform(cell.minv, ltc_local(clip[i + 1u] - qy.p, t1, t2, qy.n));
+            }
+            ltc_clip_edge(&acc, a, b);
+            a = b;
+        }
+    }
+    let ff = ltc_integral(acc);
     if (!(ff > 0.0)) {
         return 0.0;
     }

@@ -42,55 +42,74 @@ fn ltc_lookup(cos_v: f32, rough: f32) -> LtcCell {
     return out;
 }
 
-// The polygon to integrate: the caller writes its vertices (relative to the shading point, in the
-// shading frame) into ltc_poly[0..n] and calls ltc_integrate.
-var<private> ltc_poly: array<vec3f, 34>;
-var<private> ltc_clip: array<vec3f, 35>;
-
 // The angle between two vectors by atan2(|a × b|, a·b): accurate in f32 for small and near-π angles.
 fn ltc_angle(a: vec3f, b: vec3f) -> f32 {
     return atan2(length(cross(a, b)), dot(a, b));
 }
 
-// ∫_P D dω = (1/2π)·|Σ Θᵢ ẑ·Γᵢ| over M⁻¹P clipped to z ≥ 0 (ltc::integrate_polygon), in [0, 1].
-fn ltc_integrate(minv: mat3x3f, n: u32) -> f32 {
-    if (n < 3u) {
+// ∫_P D dω = (1/2π)·|Σ Θᵢ ẑ·Γᵢ| over M⁻¹P clipped to z ≥ 0 (ltc::integrate_polygon), in [0, 1], as a
+// stream: the caller transforms each vertex of P (relative to the shading point, in the shading frame)
+// by ltc_transform and hands every edge a→b of the transformed polygon, in order, to ltc_clip_edge
+// (Sutherland–Hodgman against z ≥ 0), which hands the clipped polygon's vertices to the edge sum; then
+// ltc_integral closes the sum. Nothing is kept in arrays: lavapipe lowers a dynamically indexed private
+// array to an if-ladder over all its elements at every access. The sum runs over the same edges in the
+// same order as the CPU's loop over the clipped polygon.
+struct LtcSum {
+    s: f32,
+    k: u32,      // the clipped polygon's vertices so far
+    first: vec3f,
+    prev: vec3f,
+};
+
+fn ltc_sum_new() -> LtcSum {
+    return LtcSum(0.0, 0u, vec3f(0.0), vec3f(0.0));
+}
+
+// M⁻¹v normalised (normalising keeps f32 in range; the edge sum only needs directions).
+fn ltc_transform(minv: mat3x3f, v: vec3f) -> vec3f {
+    let t = minv * v;
+    let l = length(t);
+    return select(t, t / l, l > 0.0);
+}
+
+// Lambert's term Θ·ẑ·Γ of the clipped polygon's edge a→b.
+fn ltc_edge_z(a: vec3f, b: vec3f) -> f32 {
+    let c = cross(a, b);
+    let cl = length(c);
+    if (cl > 0.0) {
+        return ltc_angle(a, b) * c.z / cl;
+    }
+    return 0.0;
+}
+
+// The next vertex of the clipped polygon.
+fn ltc_emit(acc: ptr<function, LtcSum>, v: vec3f) {
+    if ((*acc).k == 0u) {
+        (*acc).first = v;
+    } else {
+        (*acc).s = (*acc).s + ltc_edge_z((*acc).prev, v);
+    }
+    (*acc).prev = v;
+    (*acc).k = (*acc).k + 1u;
+}
+
+// One edge a→b of the transformed polygon against z ≥ 0.
+fn ltc_clip_edge(acc: ptr<function, LtcSum>, a: vec3f, b: vec3f) {
+    if (a.z >= 0.0) {
+        ltc_emit(acc, a);
+    }
+    if ((a.z > 0.0 && b.z < 0.0) || (a.z < 0.0 && b.z > 0.0)) {
+        let t = a.z / (a.z - b.z);
+        ltc_emit(acc, a + (b - a) * t);
+    }
+}
+
+// The integral from the streamed edges: 0 where fewer than three vertices are above the horizon.
+fn ltc_integral(acc: LtcSum) -> f32 {
+    if (acc.k < 3u) {
         return 0.0;
     }
-    // Transform; normalising keeps f32 in range (the edge sum only needs directions).
-    for (var i = 0u; i < n; i = i + 1u) {
-        let t = minv * ltc_poly[i];
-        let l = length(t);
-        ltc_poly[i] = select(t, t / l, l > 0.0);
-    }
-    // Sutherland–Hodgman against z ≥ 0.
-    var k = 0u;
-    for (var i = 0u; i < n; i = i + 1u) {
-        let a = ltc_poly[i];
-        let b = ltc_poly[select(i + 1u, 0u, i + 1u == n)];
-        if (a.z >= 0.0) {
-            ltc_clip[k] = a;
-            k = k + 1u;
-        }
-        if ((a.z > 0.0 && b.z < 0.0) || (a.z < 0.0 && b.z > 0.0)) {
-            let t = a.z / (a.z - b.z);
-            ltc_clip[k] = a + (b - a) * t;
-            k = k + 1u;
-        }
-    }
-    if (k < 3u) {
-        return 0.0;
-    }
-    var s = 0.0;
-    for (var i = 0u; i < k; i = i + 1u) {
-        let a = ltc_clip[i];
-        let b = ltc_clip[select(i + 1u, 0u, i + 1u == k)];
-        let c = cross(a, b);
-        let cl = length(c);
-        if (cl > 0.0) {
-            s = s + ltc_angle(a, b) * c.z / cl;
-        }
-    }
+    let s = acc.s + ltc_edge_z(acc.prev, acc.first);
     let e = abs(s) / (2.0 * 3.14159265358979);
     if (!(e >= 0.0) || e > 3.0e38) {
         return 0.0;

@@ -22,7 +22,7 @@ fn cubature_ltc_wgsl_validates() {
 
 const QUERY_VEC4: usize = 6; // (cos_v, roughness, n, 0), 5 vertices
 
-/// The GPU's lookup (norm, fresnel) and LTC polygon integral equal the CPU's (f32 vs f64) to 0.5 %
+/// The GPU's lookup (norm, fresnel) and LTC polygon integral (ltc.wgsl's stream: ltc_transform, ltc_clip_edge, ltc_integral) equal the CPU's (f32 vs f64) to 0.5 %
 /// (or 2e-5 absolute) over views from normal to grazing, roughness 0 to 1 and polygons that cross the
 /// LTC horizon.
 #[test]
@@ -60,9 +60,19 @@ fn ltc_integral_matches_cpu() {
            let i = gid.x; if (i >= arrayLength(&results)) {{ return; }}\n\
            let h = queries[i * {QUERY_VEC4}u];\n\
            let n = u32(h.z);\n\
-           for (var k = 0u; k < n; k = k + 1u) {{ ltc_poly[k] = queries[i * {QUERY_VEC4}u + 1u + k].xyz; }}\n\
            let c = ltc_lookup(h.x, h.y);\n\
-           results[i] = vec4f(ltc_integrate(c.minv, n), c.norm, c.fresnel, 0.0);\n\
+           var acc = ltc_sum_new();\n\
+           if (n >= 3u) {{\n\
+             let v0 = ltc_transform(c.minv, queries[i * {QUERY_VEC4}u + 1u].xyz);\n\
+             var a = v0;\n\
+             for (var k = 0u; k < n; k = k + 1u) {{\n\
+               var b = v0;\n\
+               if (k + 1u < n) {{ b = ltc_transform(c.minv, queries[i * {QUERY_VEC4}u + 2u + k].xyz); }}\n\
+               ltc_clip_edge(&acc, a, b);\n\
+               a = b;\n\
+             }}\n\
+           }}\n\
+           results[i] = vec4f(ltc_integral(acc), c.norm, c.fresnel, 0.0);\n\
          }}",
         shaders::LTC
     );
