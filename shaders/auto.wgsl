@@ -30,7 +30,10 @@
 // cubature-adaptive code removed (examples/auto_speed.rs). On a GPU the lists also keep the warps
 // of the expensive tiers full.
 const AUTO_CULL: f32 = 2e-4;
-// AUTO_TOL: the tolerance (0.01 for `auto`, T/100 for `auto:T`), a constant of the composition.
+// The tolerance (0.01 for `auto`, T/100 for `auto:T`): frame.method.y, so that one pipeline serves every T.
+fn auto_tol() -> f32 {
+    return bitcast<f32>(frame.method.y);
+}
 
 // The bound dimming·I_max·min(1, h/d)/d², d = |p − c| − R − ε, h = n·(c − p) + R·|n_⊥| + ε, with
 // I_max towards p's side of the light plane and R the circumradius (gauss_u.w)
@@ -178,7 +181,7 @@ fn auto_clipped_point(li: u32, p: vec3f, n: vec3f) -> f32 {
     return point_light(li, qy, c / w, min(abs(w) / area, 1.0));
 }
 
-// cubature-adaptive's levels in the near-field pass (its METHOD_VARIANT in this composition).
+// cubature-adaptive's levels in the near-field pass (its ca_levels() in this composition).
 var<private> auto_levels: u32 = 1u;
 const AUTO_K0: f32 = 0.25;  // shading::auto::K0
 const AUTO_CELLS: u32 = 17u; // shading::auto::CELLS
@@ -278,7 +281,7 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
             lit = lit + 1.0;
         }
     }
-    let allow = AUTO_TOL * sum / sqrt(max(lit, 1.0));
+    let allow = auto_tol() * sum / sqrt(max(lit, 1.0));
     var acc = 0.0;
     var m1 = 0u;
     var m2 = 0u;

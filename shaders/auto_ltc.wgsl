@@ -11,14 +11,14 @@
 const AUTO_LTC_BETA_MAX: f32 = 0.5; // auto_ltc::BETA_MAX
 const AUTO_LTC_BETA_GAIN: f32 = 2.0; // auto_ltc::BETA_GAIN
 
-// cubature_ltc_spec's lazy E in the full tier: `auto` for this one luminaire at AUTO_TOL
+// cubature_ltc_spec's lazy E in the full tier: `auto` for this one luminaire at auto_tol()
 // (auto::eval_tol: the point, or the tier its model gives; the near field with one level where the
 // point sends nothing), of the query qy (guarded point, unit normal, clipped polygon in `clip`).
 fn ltc_lazy_e(li: u32, qy: Query) -> f32 {
     let e = point_light_at(li, qy.p, qy.n, lums[li].pos.xyz, 1.0);
     var t = 3u;
     if (e > 0.0 && e < 3.0e38) {
-        t = auto_tier(li, qy.p, AUTO_TOL);
+        t = auto_tier(li, qy.p, auto_tol());
     }
     if (t == 0u) {
         return e;
@@ -190,7 +190,7 @@ fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_i
             l_hat = l_hat + lums[li].pos.w * c.x;
         }
     }
-    let allowance = AUTO_TOL * l_hat / sqrt(f32(max(nlum, 1u)));
+    let allowance = auto_tol() * l_hat / sqrt(f32(max(nlum, 1u)));
     var s = 0.0;
     var mask = 0u;
     for (var li = l0; li < l1; li = li + 1u) {

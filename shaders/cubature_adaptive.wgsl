@@ -5,7 +5,7 @@
 // triangles; Ω·mean(cos θ_in) where every edge spans < 0.02 rad, where f32 loses the edge sum to
 // cancellation). Greedy refinement: while the largest indicator — (Lmax − Lmin)·P_T when the
 // corners differ by > 10 % of Lmax, at least E_T when an edge spans > 0.35 rad — exceeds 3 % of the
-// unsplit estimate E₀ and the budget of METHOD_VARIANT extra lookups per fan triangle lasts, bisect
+// unsplit estimate E₀ and the budget of ca_levels() extra lookups per fan triangle lasts, bisect
 // that triangle at the angular midpoint u_m = normalize(uₐ + u_b) of its edge with the largest
 // |Lₐ − L_b|·Θ; each half edge keeps half the cut edge's term and angle, the new edge u_m→u_c is
 // computed once for both halves, and the lookup at u_m is shared with a neighbour that cuts the same
@@ -20,6 +20,9 @@
 // triangles); at most CA_MAX_TRIS = 64 triangles are made.
 // (A private array of 64 triangles takes lavapipe's shader compiler more than 15 minutes: 42 s at
 // 24, 84 s at 32, measured with tests/gpu_adaptive_auto.rs.)
+// ca_levels(), the level count, is defined by the composition (src/gpu/shaders.rs): frame.method.x for
+// `cubature-adaptive:N` (one pipeline serves every N), auto.wgsl's auto_levels in auto's near field,
+// the default in cubature+ltc's.
 const CA_COS_OUT_MIN: f32 = 1e-6;
 const CA_SPLIT: f32 = 0.1;
 const CA_REL_TOL: f32 = 0.03;
@@ -249,7 +252,7 @@ fn ca_query_illuminance(li: u32, qy: Query) -> f32 {
         }
         done = done + ca_evict(&nt, qy.n, nadir);
     }
-    let lim = lookups + METHOD_VARIANT * fan;
+    let lim = lookups + ca_levels() * fan;
     let abs_tol = CA_REL_TOL * e0;
     var made = fan;
     var nc = 0u;

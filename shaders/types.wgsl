@@ -13,6 +13,8 @@ struct Frame {
     size: vec4u,      // width, height, luminaire count, frame index (accumulated frames before this one)
     params: vec4u,    // triangle count, MC samples per pixel per frame, seed, first row of this dispatch
     lrange: vec4u,    // the luminaires [x, y) this dispatch sums (the reference pipelines go one at a time)
+    method: vec4u,    // the method's parameters that one pipeline serves for all values of: x = cubature-adaptive's
+                      // levels (`cubature-adaptive:N`), y = the bits of auto's tolerance (f32; `auto:T`, `auto+ltc:T`)
 };
 
 struct Lum {

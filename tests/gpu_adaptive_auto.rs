@@ -348,3 +348,27 @@ fn auto_gauss5_rules_match_cpu() {
     // tier change, within the tolerance; such pixels are few.
     assert!(over * 100 <= n && worst <= TOL, "GPU against CPU where gauss5 is used: {over} of {n} pixels over 2e-4, worst {worst}");
 }
+
+#[test]
+fn one_pipeline_serves_every_level_count_and_tolerance() {
+    // cubature-adaptive:N and auto:T share their family's pipeline and take N and T from the frame
+    // uniform (shaders::pipeline_method, method_word): switching between them in one renderer must give
+    // each value's own frame, bit for bit the one a fresh renderer gives, and values that differ.
+    let s = near_scene();
+    let frame = |r: &mut polylight::gpu::Renderer, m: &str| {
+        r.set_method(Method::parse(m).unwrap());
+        r.accumulate(1).unwrap();
+        pollster::block_on(r.read_illuminance()).unwrap()
+    };
+    for family in [["cubature-adaptive:0", "cubature-adaptive", "cubature-adaptive:1"], ["auto:50", "auto", "auto:10"]] {
+        let mut shared = renderer();
+        shared.resize(96, 72).unwrap();
+        shared.set_scene(&s).unwrap();
+        let switched: Vec<Vec<f32>> = family.iter().map(|m| frame(&mut shared, m)).collect();
+        for (m, e) in family.iter().zip(&switched) {
+            let (fresh, _, _) = gpu_frame(&s, None, Method::parse(m).unwrap());
+            assert!(fresh == *e, "{m}: after the family's other values it differs from a fresh renderer's frame");
+        }
+        assert!(switched[0] != switched[1] && switched[1] != switched[2], "{family:?}: the values gave the same frame");
+    }
+}

@@ -69,6 +69,8 @@ struct FrameU {
     params: [u32; 4],
     /// Luminaires [x, y) summed by this dispatch (types.wgsl).
     lrange: [u32; 4],
+    /// The method's parameters that its pipeline does not fix (shaders::method_word).
+    method: [u32; 4],
 }
 
 #[repr(C)]
@@ -710,7 +712,7 @@ impl Renderer {
     /// made).
     fn pipeline_key(&self, m: Method) -> String {
         let k = self.kind();
-        format!("{}{}{}", m.label(), if k.searched { "" } else { "/equidistant" }, if k.lums_uniform { "" } else { "/luminaires-in-storage" })
+        format!("{}{}{}", shaders::pipeline_method(m).label(), if k.searched { "" } else { "/equidistant" }, if k.lums_uniform { "" } else { "/luminaires-in-storage" })
     }
 
     /// The kind of pipeline the current luminaires need (shaders::Kind).
@@ -728,7 +730,7 @@ impl Renderer {
             // its E: auto's own pipelines; its specular passes under key (classify) and "key/entry"
             self.pipeline(Method::Auto { tol_permille })?;
             if !self.pipelines.contains_key(&key) {
-                let src = shaders::compose_auto_ltc(tol_permille as f32 * 1e-3, kind);
+                let src = shaders::compose_auto_ltc(kind);
                 let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(&key), source: wgpu::ShaderSource::Wgsl(src.into()) });
                 for entry in ["auto_dispatch_args", "auto_ltc_full", "auto_ltc_classify"] {
                     let label = format!("{key}/{entry}");
@@ -796,6 +798,7 @@ impl Renderer {
             size: [self.width, self.height, self.n_lums, frame_index],
             params: [self.n_tris, samples, self.seed, 0],
             lrange: [0, self.n_lums, 0, 0],
+            method: shaders::method_word(self.method),
         }
     }
 
@@ -926,6 +929,7 @@ impl Renderer {
                 let mut fu = self.frame_uniform(0, 1);
                 fu.params[3] = y0;
                 fu.lrange = [l0, l1, 0, 0];
+                fu.method = shaders::method_word(m);
                 self.queue.write_buffer(&self.frame_buf, 0, bytemuck::bytes_of(&fu));
                 let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("auto+ltc specular") });
                 enc.clear_buffer(&self.auto_work, 0, Some(16));
@@ -1033,6 +1037,7 @@ impl Renderer {
                     let mut fu = self.frame_uniform(done + f, samples);
                     fu.params[3] = y0;
                     fu.lrange = [l0, l1, 0, 0];
+                    fu.method = shaders::method_word(m);
                     self.queue.write_buffer(&self.frame_buf, 0, bytemuck::bytes_of(&fu));
                     let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("illum") });
                     let (first, last) = (y0 == 0 && ci == 0, timer_end && y0 + rows >= self.height && ci + 1 == chunks.len());

@@ -70,8 +70,8 @@ pub const AUTO_LTC: &str = include_str!("../../shaders/auto_ltc.wgsl");
 
 
 /// The method's WGSL file name and source (same name as its CPU file in `src/shading/`), and the
-/// variant constant the file reads (cubature: 0 = eq. 9, 1 = eq. 10, 2 = dot-out; cubature-adaptive:
-/// the number of subdivision levels).
+/// variant constant the file reads (cubature: 0 = eq. 9, 1 = eq. 10, 2 = dot-out; cubature-adaptive
+/// reads its number of subdivision levels from the frame uniform instead, [`method_word`]).
 pub fn method_source(m: Method) -> Option<(&'static str, &'static str, u32)> {
     Some(match m {
         Method::Point => ("point.wgsl", POINT, 0),
@@ -89,6 +89,30 @@ pub fn method_source(m: Method) -> Option<(&'static str, &'static str, u32)> {
         Method::CubatureAdaptive { levels } => ("cubature_adaptive.wgsl", CUBATURE_ADAPTIVE, levels),
         Method::Auto { .. } => ("auto.wgsl", AUTO, 1),
     })
+}
+
+/// The method whose pipeline serves `m`: the parameters that the frame uniform carries (`Frame.method`,
+/// types.wgsl, [`method_word`]; mc's samples in `Frame.params`) set to their defaults, so that every
+/// `cubature-adaptive:N`, every `auto:T`, every `auto+ltc:T` and every `mc:N` shares one pipeline
+/// (on lavapipe each of the first three takes 13–17 s to compile cold; examples/pipeline_compiles.rs).
+pub fn pipeline_method(m: Method) -> Method {
+    match m {
+        Method::CubatureAdaptive { .. } => Method::CubatureAdaptive { levels: crate::shading::cubature_adaptive::DEFAULT_LEVELS },
+        Method::Auto { .. } => Method::Auto { tol_permille: crate::shading::auto::DEFAULT_PERMILLE },
+        Method::AutoLtc { .. } => Method::AutoLtc { tol_permille: crate::shading::auto::DEFAULT_PERMILLE },
+        Method::Mc { .. } => Method::Mc { samples: crate::shading::MC_DEFAULT_SAMPLES },
+        m => m,
+    }
+}
+
+/// `Frame.method` (types.wgsl) for method `m`: x = cubature-adaptive's levels, y = the bits of the
+/// f32 tolerance of `auto` / `auto+ltc` (T/100), 0 where the method has none.
+pub fn method_word(m: Method) -> [u32; 4] {
+    match m {
+        Method::CubatureAdaptive { levels } => [levels, 0, 0, 0],
+        Method::Auto { tol_permille } | Method::AutoLtc { tol_permille } => [0, (tol_permille as f32 * 1e-3).to_bits(), 0, 0],
+        _ => [0; 4],
+    }
 }
 
 /// `specular-reference` (issue 7), progressive: after the cubature+ltc composition and reference.wgsl.
@@ -114,9 +138,9 @@ fn gloss_material(tri_w: f32) -> vec2f {
 /// cubature-adaptive's (`cubature_ltc::Diffuse::Adaptive`), whose file comes in with
 /// `method_illuminance` renamed `adaptive_illuminance` and its level count fixed at the default.
 pub fn compose_gloss(kind: Kind) -> String {
-    let adaptive = CUBATURE_ADAPTIVE.replace("fn method_illuminance(", "fn adaptive_illuminance(").replace("METHOD_VARIANT", "GLOSS_ADAPTIVE_LEVELS");
+    let adaptive = CUBATURE_ADAPTIVE.replace("fn method_illuminance(", "fn adaptive_illuminance(");
     format!(
-        "{TYPES}\n{}\n{GLOSS_BINDINGS}\nconst GLOSS_ADAPTIVE_LEVELS: u32 = {}u;\n{adaptive}\n{LTC}\n{CUBATURE_LTC}\n{}",
+        "{TYPES}\n{}\n{GLOSS_BINDINGS}\nfn ca_levels() -> u32 {{\n    return {}u;\n}}\n{adaptive}\n{LTC}\n{CUBATURE_LTC}\n{}",
         common(false, kind),
         crate::shading::cubature_adaptive::DEFAULT_LEVELS,
         "// cubature_ltc_spec's lazy E: cubature-adaptive's of the query\nfn ltc_lazy_e(li: u32, qy: Query) -> f32 {\n    return ca_query_illuminance(li, qy);\n}\n"
@@ -125,14 +149,14 @@ pub fn compose_gloss(kind: Kind) -> String {
 
 /// The composed WGSL of `auto+ltc`'s specular passes (entry points `auto_ltc_classify`,
 /// `auto_ltc_full`, and auto.wgsl's `auto_dispatch_args`; bindings 0–8 as `auto`'s, then spec_accum 9, ltc_table 10,
-/// gloss_tris 11): `auto`'s composition with the tolerance `tol`, the glossy bindings moved, ltc.wgsl and
-/// cubature_ltc.wgsl, then auto_ltc.wgsl (which gives cubature_ltc_spec its lazy E, auto's). Its E
-/// comes from `auto`'s own pipelines ([`compose`]).
-pub fn compose_auto_ltc(tol: f32, kind: Kind) -> String {
+/// gloss_tris 11): `auto`'s composition (the tolerance in the frame uniform, so one pipeline serves every
+/// `auto+ltc:T`), the glossy bindings moved, ltc.wgsl and cubature_ltc.wgsl, then auto_ltc.wgsl (which
+/// gives cubature_ltc_spec its lazy E, auto's). Its E comes from `auto`'s own pipelines ([`compose`]).
+pub fn compose_auto_ltc(kind: Kind) -> String {
     let bindings = GLOSS_BINDINGS
         .replace("@group(0) @binding(7) var<storage, read> ltc_table", "@group(0) @binding(10) var<storage, read> ltc_table")
         .replace("@group(0) @binding(8) var<storage, read> gloss_tris", "@group(0) @binding(11) var<storage, read> gloss_tris");
-    format!("{TYPES}\n{}\n{bindings}\nconst AUTO_TOL: f32 = {tol:?};\n{}\n{LTC}\n{CUBATURE_LTC}\n{AUTO}\n{AUTO_LTC}", common(false, kind), auto_tiers())
+    format!("{TYPES}\n{}\n{bindings}\n{}\n{LTC}\n{CUBATURE_LTC}\n{AUTO}\n{AUTO_LTC}", common(false, kind), auto_tiers())
 }
 
 /// The two methods auto.wgsl dispatches to, before it: point.wgsl and cubature_adaptive.wgsl with
@@ -140,7 +164,7 @@ pub fn compose_auto_ltc(tol: f32, kind: Kind) -> String {
 /// levels read from auto.wgsl's `auto_levels`.
 fn auto_tiers() -> String {
     let ren = |src: &str, to: &str| src.replace("fn method_illuminance(", &format!("fn {to}("));
-    format!("{}\n{}", ren(POINT, "point_illuminance"), ren(CUBATURE_ADAPTIVE, "adaptive_illuminance").replace("METHOD_VARIANT", "auto_levels"))
+    format!("{}\nfn ca_levels() -> u32 {{\n    return auto_levels;\n}}\n{}", ren(POINT, "point_illuminance"), ren(CUBATURE_ADAPTIVE, "adaptive_illuminance"))
 }
 
 /// The composed WGSL of the progressive `specular-reference` pipeline (entry point `spec_ref_main`):
@@ -157,18 +181,16 @@ pub fn is_progressive(m: Method) -> bool {
 /// The composed WGSL of the method's illuminance pipeline (entry point `illum_main`) of the given
 /// kind.
 pub fn compose(m: Method, kind: Kind) -> Result<String, String> {
+    let m = pipeline_method(m);
     let (_, src, variant) = method_source(m).ok_or_else(|| format!("method '{}' has no WGSL twin yet", m.name()))?;
-    if let Method::Auto { tol_permille } = m {
+    if let Method::Auto { .. } = m {
         // auto.wgsl dispatches to two methods (and its own Gauss rules): [`auto_tiers`]. Its own entry
         // points (auto_classify, auto_dispatch_args, auto_gauss, auto_clipped, auto_near), no illum_main.
-        return Ok(format!(
-            "{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\nconst AUTO_TOL: f32 = {:?};\n{}\n{src}\n",
-            common(false, kind),
-            tol_permille as f32 * 1e-3,
-            auto_tiers()
-        ));
+        return Ok(format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{}\n{src}\n", common(false, kind), auto_tiers()));
     }
-    Ok(format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{src}\n{ILLUM_MAIN}", common(m == Method::Reference, kind)))
+    // cubature-adaptive's levels from the frame uniform: one pipeline for every `cubature-adaptive:N`
+    let levels = if matches!(m, Method::CubatureAdaptive { .. }) { "fn ca_levels() -> u32 {\n    return frame.method.x;\n}\n" } else { "" };
+    Ok(format!("{TYPES}\n{}\nconst METHOD_VARIANT: u32 = {variant}u;\n{levels}{src}\n{ILLUM_MAIN}", common(m == Method::Reference, kind)))
 }
 
 /// The composed G-buffer module (entry point `gbuffer_main`).
@@ -189,7 +211,7 @@ pub fn all_modules() -> Vec<(String, String)> {
         let tag = format!("{}{}", if kind.searched { "" } else { ", equidistant axes" }, if kind.lums_uniform { "" } else { ", luminaires in storage" });
         v.push((format!("cubature+ltc (cubature_ltc.wgsl{tag})"), compose_gloss(kind)));
         v.push((format!("specular-reference (specular_reference.wgsl{tag})"), compose_spec_reference(kind)));
-        v.push((format!("auto+ltc (auto_ltc.wgsl{tag})"), compose_auto_ltc(0.01, kind)));
+        v.push((format!("auto+ltc (auto_ltc.wgsl{tag})"), compose_auto_ltc(kind)));
         for m in Method::all() {
             if let Ok(s) = compose(m, kind) {
                 v.push((format!("{} ({}{tag})", m.name(), method_source(m).map(|x| x.0).unwrap_or("")), s));
