@@ -89,6 +89,57 @@ export function isGlossyMethod(method: string): boolean {
   return m === 'cubature+ltc' || m === 'specular-reference' || m === 'auto+ltc' || m.startsWith('auto+ltc:');
 }
 
+/**
+ * The parameter of a method family, as `polylight shade` spells it after a colon (src/shading/mod.rs,
+ * `Method::parse`): auto's and auto+ltc's tolerance in percent, cubature-adaptive's level count, mc's
+ * samples per pixel and frame. One GPU pipeline serves every value of a family, so changing it does
+ * not compile a shader (src/gpu/shaders.rs, `pipeline_method`).
+ */
+export interface MethodParam {
+  label: string;
+  min: number;
+  max: number;
+  step: number;
+  /** the value the bare name means (`auto` = `auto:1`) */
+  def: number;
+}
+
+const METHOD_PARAMS: Record<string, MethodParam> = {
+  'auto': { label: 'tolerance %', min: 0.1, max: 50, step: 0.1, def: 1 },
+  'auto+ltc': { label: 'tolerance %', min: 0.1, max: 50, step: 0.1, def: 1 },
+  'cubature-adaptive': { label: 'levels', min: 0, max: 4, step: 1, def: 2 },
+  'mc': { label: 'samples', min: 1, max: 1 << 20, step: 1, def: 8 },
+};
+
+/** The parameter of the family `base` (a method name without its `:value`), or null. */
+export function methodParam(base: string): MethodParam | null {
+  return METHOD_PARAMS[base] ?? null;
+}
+
+/** A method label split into its family and its value (the default where none is given; null for a
+ * family without a parameter or a value that is not a number). */
+export function splitMethod(method: string): { base: string; value: number | null } {
+  const m = method.trim();
+  const i = m.lastIndexOf(':');
+  const base = i < 0 ? m : m.slice(0, i);
+  const p = methodParam(base);
+  if (!p) return { base: m, value: null };
+  if (i < 0) return { base, value: p.def };
+  const v = Number(m.slice(i + 1));
+  return { base, value: Number.isFinite(v) ? v : null };
+}
+
+/** The method label of family `base` at `value`: the bare name at the default (as `Method::label`), the
+ * value clamped to the family's range and rounded to its step; `base` alone for a family without a
+ * parameter or a value that is not a number. */
+export function joinMethod(base: string, value: number | null): string {
+  const p = methodParam(base);
+  if (!p || value === null || !Number.isFinite(value)) return base;
+  const steps = Math.round((Math.min(p.max, Math.max(p.min, value)) - p.min) / p.step);
+  const v = Number((p.min + steps * p.step).toFixed(p.step < 1 ? 1 : 0));
+  return v === p.def ? base : `${base}:${v}`;
+}
+
 /** Lux as people read it: 3 significant figures, no exponent below 1e6. */
 export function formatLux(v: number): string {
   if (!Number.isFinite(v)) return '—';

@@ -2,7 +2,7 @@
 // No light is computed here; see src/web.rs for the API and docs/conventions.md for the frame.
 import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
-  isPhotometryFile, isGlossyMethod, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
+  isPhotometryFile, isGlossyMethod, splitMethod, joinMethod, methodParam, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel, dropPositions,
   formatFrameError, type FrameError, type Orbit,
 } from './logic.ts';
@@ -403,7 +403,7 @@ function syncRoomInputs(): void {
   $<HTMLInputElement>('refl-floor').value = String(s.room.reflectance.floor);
   $<HTMLInputElement>('refl-walls').value = String(s.room.reflectance.walls);
   $<HTMLInputElement>('refl-ceiling').value = String(s.room.reflectance.ceiling);
-  $<HTMLSelectElement>('method').value = s.method;
+  syncMethodInputs(s.method);
   // materials (issue 7): the room's surfaces, and the desks' (the first desk's values shown)
   const desks = app!.deskCount();
   const firstDesk = (s.boxes ?? []).find((b) => b.min[2] <= 0.01 && b.max[2] >= 0.5 && b.max[2] <= 1.0);
@@ -420,16 +420,47 @@ function syncRoomInputs(): void {
   if (desks === 0) $<HTMLSelectElement>('wp-over').value = 'room';
 }
 
+/** The method select shows the family of `method`, the parameter input its value (hidden for a
+ * family without one: logic.ts, `methodParam`). */
+function syncMethodInputs(method: string): void {
+  const { base, value } = splitMethod(method);
+  $<HTMLSelectElement>('method').value = base;
+  const p = methodParam(base);
+  const label = $<HTMLLabelElement>('method-param-label');
+  label.hidden = !p;
+  if (!p) return;
+  $('method-param-name').textContent = p.label;
+  const input = $<HTMLInputElement>('method-param');
+  input.min = String(p.min);
+  input.max = String(p.max);
+  input.step = String(p.step);
+  input.value = String(value ?? p.def);
+}
+
+/** The method the inputs show (syncMethodInputs keeps them at the app's). */
+function shownMethod(): string {
+  const base = $<HTMLSelectElement>('method').value;
+  return methodParam(base) ? joinMethod(base, Number($<HTMLInputElement>('method-param').value)) : base;
+}
+
+/** Switches to method `m` (its LTC table fetched first where it needs one); on failure the inputs
+ * go back to the scene's method. */
+function chooseMethod(m: string): void {
+  methodPending = ensureLtc(m).then(() => {
+    app!.setMethod(m);
+    syncMethodInputs(m);
+    changed();
+  }).catch((err: unknown) => {
+    showAlert(errText(err));
+    syncMethodInputs(scene().method);
+  }).finally(() => { methodPending = null; });
+}
+
 function wireControls(): void {
-  $<HTMLSelectElement>('method').addEventListener('change', (e) => {
-    const m = (e.target as HTMLSelectElement).value;
-    methodPending = ensureLtc(m).then(() => {
-      app!.setMethod(m);
-      changed();
-    }).catch((err: unknown) => {
-      showAlert(errText(err));
-      $<HTMLSelectElement>('method').value = scene().method;
-    }).finally(() => { methodPending = null; });
+  // a family chosen anew starts at its default value
+  $<HTMLSelectElement>('method').addEventListener('change', (e) => chooseMethod((e.target as HTMLSelectElement).value));
+  $<HTMLInputElement>('method-param').addEventListener('change', (e) => {
+    chooseMethod(joinMethod($<HTMLSelectElement>('method').value, Number((e.target as HTMLInputElement).value)));
   });
   $<HTMLSelectElement>('view').addEventListener('change', (e) => {
     const v = (e.target as HTMLSelectElement).value;
@@ -733,7 +764,7 @@ function sizeAt(k: number): [number, number] {
 /** The key of what the next frame computes (its per-pixel cost and pipelines). */
 function costKey(): string {
   const v = $<HTMLSelectElement>('view').value;
-  return `${$<HTMLSelectElement>('method').value}|${v === 'difference' || v === 'split'}`;
+  return `${shownMethod()}|${v === 'difference' || v === 'split'}`;
 }
 /** The measured cost of the next frame's kind, else the last measured one. */
 function costPerPixel(): number | undefined {

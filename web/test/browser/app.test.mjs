@@ -214,6 +214,56 @@ test('switching #method changes the picture', async () => {
   await context.close();
 });
 
+test('#method-param sets auto\'s tolerance and cubature-adaptive\'s levels, and shows a scene\'s auto:T', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  const method = () => page.evaluate(() => JSON.parse(window.polylight.app().sceneJson()).method);
+  assert.equal(await page.locator('#method-param-label').isHidden(), true, 'cubature has no parameter');
+  await page.selectOption('#method', 'auto');
+  await settle(page);
+  assert.equal(await page.locator('#method-param-label').isVisible(), true);
+  assert.match(await page.locator('#method-param-label').textContent(), /tolerance %/);
+  assert.equal(await page.inputValue('#method-param'), '1');
+  await page.selectOption('#view', 'illuminance');
+  await settle(page);
+  const fine = await canvasPixels(page);
+  await page.fill('#method-param', '50');
+  await page.press('#method-param', 'Enter');
+  await settle(page);
+  assert.equal(await method(), 'auto:50');
+  assert.match(await page.locator('#stats').textContent(), /auto:50/);
+  const coarse = await canvasPixels(page);
+  assert.ok(meanAbsDiff(fine, coarse) > 0, 'auto:50 drew the same picture as auto');
+  // out of range: clamped to the family's range
+  await page.fill('#method-param', '400');
+  await page.press('#method-param', 'Enter');
+  await settle(page);
+  assert.equal(await method(), 'auto:50');
+  assert.equal(await page.inputValue('#method-param'), '50');
+  // a family chosen anew starts at its default
+  await page.selectOption('#method', 'cubature-adaptive');
+  await settle(page);
+  assert.equal(await method(), 'cubature-adaptive');
+  assert.match(await page.locator('#method-param-label').textContent(), /levels/);
+  assert.equal(await page.inputValue('#method-param'), '2');
+  await page.fill('#method-param', '0');
+  await page.press('#method-param', 'Enter');
+  await settle(page);
+  assert.equal(await method(), 'cubature-adaptive:0');
+  await context.close();
+  // a scene whose method is auto:10 (the URL hash) shows auto and 10
+  const office = JSON.parse(readData('../../public/scenes/office.json').toString());
+  office.method = 'auto:10';
+  const hash = '#scene=' + Buffer.from(JSON.stringify(office)).toString('base64url');
+  const second = await openApp(env, { width: 200, height: 125, hash });
+  await settle(second.page);
+  assert.equal(await second.page.inputValue('#method'), 'auto');
+  assert.equal(await second.page.inputValue('#method-param'), '10');
+  assert.deepEqual(second.errors, []);
+  await second.context.close();
+  assert.deepEqual(errors, []);
+});
+
 test('the difference view of reference against itself is black, of point against reference not', async () => {
   // reference is costly per frame on a software adapter: one luminaire, a small window, one frame
   const office = JSON.parse(readData('../../public/scenes/office.json').toString());

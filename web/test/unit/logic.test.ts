@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import {
   isPhotometryFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions,
-  formatPercent, formatFrameError,
+  formatPercent, formatFrameError, splitMethod, joinMethod, methodParam,
 } from '../../src/logic.ts';
 
 test('relative errors read as percentages', () => {
@@ -171,4 +171,31 @@ test('files dropped together at a wall are spread inside the room, none on anoth
   // a tiny room still gets distinct spots
   const [[t0x, t0y], [t1x, t1y]] = dropPositions(4, 0.3, 0.3, [0.6, 0.6, 2]) as [[number, number], [number, number]];
   assert.ok(Math.hypot(t0x - t1x, t0y - t1y) > 0.1);
+});
+
+test('a method family and its parameter', () => {
+  assert.deepEqual(splitMethod('auto:10'), { base: 'auto', value: 10 });
+  assert.deepEqual(splitMethod('auto'), { base: 'auto', value: 1 });
+  assert.deepEqual(splitMethod('auto+ltc:2.5'), { base: 'auto+ltc', value: 2.5 });
+  assert.deepEqual(splitMethod('cubature-adaptive:1'), { base: 'cubature-adaptive', value: 1 });
+  assert.deepEqual(splitMethod('mc'), { base: 'mc', value: 8 });
+  assert.deepEqual(splitMethod('cubature'), { base: 'cubature', value: null });
+  assert.deepEqual(splitMethod('auto:x'), { base: 'auto', value: null });
+  assert.equal(joinMethod('auto', 10), 'auto:10');
+  assert.equal(joinMethod('auto', 1), 'auto');
+  assert.equal(joinMethod('auto', 0.04), 'auto:0.1');
+  assert.equal(joinMethod('auto', 80), 'auto:50');
+  assert.equal(joinMethod('auto+ltc', 2.54), 'auto+ltc:2.5');
+  assert.equal(joinMethod('cubature-adaptive', 1.4), 'cubature-adaptive:1');
+  assert.equal(joinMethod('cubature-adaptive', 2), 'cubature-adaptive');
+  assert.equal(joinMethod('cubature-adaptive', 9), 'cubature-adaptive:4');
+  assert.equal(joinMethod('mc', 32), 'mc:32');
+  assert.equal(joinMethod('cubature', 3), 'cubature');
+  assert.equal(joinMethod('auto', Number.NaN), 'auto');
+  for (const m of ['auto:10', 'auto+ltc:0.5', 'cubature-adaptive:0', 'mc:1', 'auto', 'point']) {
+    const s = splitMethod(m);
+    assert.equal(joinMethod(s.base, s.value), m, m);
+  }
+  assert.equal(methodParam('point'), null);
+  assert.equal(methodParam('auto')?.label, 'tolerance %');
 });
