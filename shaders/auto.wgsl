@@ -245,12 +245,17 @@ struct AutoWork {
 @group(0) @binding(8) var<storage, read_write> auto_args: array<u32, 12>;
 
 const AUTO_GROUP: u32 = 32u;
-// The pre-pass values of the group's luminaires (auto_point: e_i, −B or AUTO_CULLED), per invocation
-// of the 8×8 workgroup (workgroup memory: a dynamically indexed private array becomes an if-ladder on lavapipe).
-var<workgroup> auto_e: array<f32, 2048>;
+// The pre-pass values of the group's luminaires (auto_point: e_i, −B or AUTO_CULLED) for the tier loop.
+// A private array indexed only by the luminaire loops' counter, the same in every lane: lavapipe
+// lowers it to an if-ladder whose branches every lane of a SIMD group takes alike, so each access
+// costs a few uniform branches. It held them in workgroup memory before (auto_e[lix·32 + i]), whose
+// per-lane accesses cost more: office-24 at 256×144, `auto_speed` with the list passes skipped
+// (a scratch switch), the classify pass 23.4 → 20.5 ms against `point`'s 13.9; whole frames `auto`
+// 89 → 84 ms, `auto:50` 39 → 35 (docs/methods.md).
+var<private> auto_e: array<f32, 32>;
 
 @compute @workgroup_size(8, 8)
-fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_index) lix: u32) {
+fn auto_classify(@builtin(global_invocation_id) gid: vec3u) {
     let pix = surface_pixel(gid);
     if (pix < 0) {
         return;
@@ -274,7 +279,7 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
     for (var i = 0u; i < nlum; i = i + 1u) {
         let e = auto_point(i, p, nu, sum);
         if (i >= l0 && i < l1) {
-            auto_e[lix * AUTO_GROUP + (i - l0)] = e;
+            auto_e[i - l0] = e;
         }
         if (e > 0.0) {
             sum = sum + e;
@@ -289,7 +294,7 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invoc
     var m4 = 0u;
     var m5 = 0u;
     for (var i = l0; i < l1; i = i + 1u) {
-        let ei = auto_e[lix * AUTO_GROUP + (i - l0)];
+        let ei = auto_e[i - l0];
         if (ei <= AUTO_CULLED) {
             continue;
         }

@@ -160,13 +160,13 @@ fn auto_ltc_candidate(li: u32, x: AutoLtcPix) -> vec2f {
 // list (auto's work buffer: its first list), which auto's own auto_dispatch_args turns into an indirect size and
 // auto_ltc_full evaluates with cubature+ltc's specular term — a list, not a branch, for the reason
 // auto.wgsl gives (a SIMD rasteriser pays for the dear branch in every lane of a group).
-// The group's point candidates (S, error) of the first loop, per invocation of the 8×8 workgroup, for
-// the second (as auto_classify's auto_e: workgroup memory, 16 KiB, WebGPU's default limit exactly):
-// each candidate is computed once, not again after the allowance is known.
-var<workgroup> auto_ltc_c: array<vec2f, 2048>;
+// The group's point candidates (S, error) of the first loop for the second (as auto_classify's auto_e: a
+// private array indexed only by the loops' counter): each candidate is computed once, not again after
+// the allowance is known.
+var<private> auto_ltc_c: array<vec2f, 32>;
 
 @compute @workgroup_size(8, 8)
-fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_invocation_index) lix: u32) {
+fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u) {
     let pix = surface_pixel(gid);
     if (pix < 0) {
         return;
@@ -184,7 +184,7 @@ fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_i
     for (var li = 0u; li < nlum; li = li + 1u) {
         let c = auto_ltc_candidate(li, x);
         if (li >= l0 && li < l1) {
-            auto_ltc_c[lix * AUTO_GROUP + (li - l0)] = c;
+            auto_ltc_c[li - l0] = c;
         }
         if (c.y >= 0.0 && c.x < 3.0e38) {
             l_hat = l_hat + lums[li].pos.w * c.x;
@@ -195,7 +195,7 @@ fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u, @builtin(local_i
     var mask = 0u;
     for (var li = l0; li < l1; li = li + 1u) {
         let dim = lums[li].pos.w;
-        let c = auto_ltc_c[lix * AUTO_GROUP + (li - l0)];
+        let c = auto_ltc_c[li - l0];
         if (c.y >= 0.0 && dim * c.y <= allowance) {
             if (c.x > 0.0 && c.x < 3.0e38) {
                 s = s + dim * c.x;
