@@ -86,7 +86,7 @@ pub fn method_source(m: Method) -> Option<(&'static str, &'static str, u32)> {
         Method::Reference => ("reference.wgsl", REFERENCE, 0),
         // Glossy (issue 7): their own pipelines (compose_gloss, compose_spec_reference), not illum_main.
         Method::CubatureLtc | Method::SpecularReference | Method::AutoLtc { .. } => return None,
-        Method::CubatureAdaptive { levels } => ("cubature_adaptive.wgsl", CUBATURE_ADAPTIVE, levels),
+        Method::CubatureAdaptive { .. } => ("cubature_adaptive.wgsl", CUBATURE_ADAPTIVE, 0),
         Method::Auto { .. } => ("auto.wgsl", AUTO, 1),
     })
 }
