@@ -31,9 +31,13 @@ fn ltc_lazy_e(li: u32, qy: Query) -> f32 {
 }
 
 // The point tier's candidate (auto_ltc::point_candidate) for luminaire li at the guarded point pg (unit
-// normal n, unit view vn, frame t1, t2): (S, its absolute error estimate), or y < 0 where the point
-// cannot hold there.
-fn auto_ltc_point(li: u32, pg: vec3f, n: vec3f, vn: vec3f, t1: vec3f, t2: vec3f, cell: LtcCell, det: f32, f0: f32) -> vec2f {
+// normal n, the pixel's view lv, |det M⁻¹| of its cell): (S, its absolute error estimate), or y < 0 where
+// the point cannot hold there.
+fn auto_ltc_point(li: u32, pg: vec3f, n: vec3f, lv: LtcView, det: f32, f0: f32) -> vec2f {
+    let vn = lv.vn;
+    let t1 = lv.t1;
+    let t2 = lv.t2;
+    let cell = lv.cell;
     let none = vec2f(0.0, -1.0);
     let r = lums[li].gauss_u.w;
     let dc = lums[li].centroid.xyz - pg;
@@ -117,7 +121,6 @@ struct AutoLtcPix {
     n: vec3f,
     v: LtcView,
     det: f32,
-    rough: f32,
     f0: f32,
     albedo: f32,
 };
@@ -135,12 +138,11 @@ fn auto_ltc_pixel(idx: u32) -> AutoLtcPix {
     o.n = gn.xyz / nl;
     o.albedo = clamp(gp.w, 0.0, 1.0);
     let mat = gloss_material(gn.w);
-    o.rough = mat.x;
     o.f0 = mat.y;
     if (!(o.f0 > 0.0)) {
         return o;
     }
-    o.v = ltc_view(o.p, o.n, frame.cam_pos.xyz, o.rough);
+    o.v = ltc_view(o.p, o.n, frame.cam_pos.xyz, mat.x);
     if (!o.v.ok) {
         return o;
     }
@@ -150,7 +152,7 @@ fn auto_ltc_pixel(idx: u32) -> AutoLtcPix {
 }
 
 fn auto_ltc_candidate(li: u32, x: AutoLtcPix) -> vec2f {
-    return auto_ltc_point(li, guard_point(li, x.p, x.n).xyz, x.n, x.v.vn, x.v.t1, x.v.t2, x.v.cell, x.det, x.f0);
+    return auto_ltc_point(li, guard_point(li, x.p, x.n).xyz, x.n, x.v, x.det, x.f0);
 }
 
 // Execution: after auto's passes have put E into `accum`, per band of rows and group of ≤ 32

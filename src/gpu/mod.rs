@@ -798,7 +798,8 @@ impl Renderer {
             size: [self.width, self.height, self.n_lums, frame_index],
             params: [self.n_tris, samples, self.seed, 0],
             lrange: [0, self.n_lums, 0, 0],
-            method: shaders::method_word(self.method),
+            // (set by the illuminance dispatches for the method they run: shaders::method_word)
+            method: [0; 4],
         }
     }
 
