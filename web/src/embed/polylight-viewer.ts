@@ -492,7 +492,6 @@ export class PolylightViewer extends HTMLElement implements Drawable {
   /** Without WebGPU: the poster if there is one, else the polar diagram (parsed by the wasm, drawn in 2-D), and a short message. */
   private async showFallback(message: string): Promise<void> {
     this.fallback = true;
-    this.setState('fallback');
     this.gpuCanvas.hidden = true;
     if (this.poster) {
       this.updatePoster();
@@ -514,6 +513,9 @@ export class PolylightViewer extends HTMLElement implements Drawable {
       }
     }
     this.status(`${message} ${this.poster ? '' : 'Showing the light distribution (polar diagram) instead.'}`.trim());
+    // (the state says "fallback" once the fallback and its message are shown, not while the polar
+    // diagram's file is still being fetched: a page that waits for the state reads them complete)
+    this.setState('fallback');
     this.dispatchEvent(new CustomEvent<PolylightErrorDetail>('error', { detail: { message, kind: 'webgpu' } }));
   }
 
