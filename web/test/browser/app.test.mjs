@@ -339,6 +339,52 @@ test('the lux readout at a pixel agrees with `polylight shade` within 1 %', asyn
   await context.close();
 });
 
+// Every WGSL twin compiled by Chromium's own shader compiler (Tint), not only by naga: each #method's
+// GPU lux at two pixels against `polylight shade` by the same method (the CPU specification).
+// `auto` takes its budget over the whole scene on the GPU and per luminaire in `shade`, `mc` and
+// `reference` accumulate over frames: those three are held to `reference` instead (`mc` loosely: a
+// few frames of 8 samples; tests/gpu_methods.rs holds its GPU twin to the CPU's random stream).
+test('every #method compiles in the browser and its GPU lux agrees with `polylight shade`', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  const scene = JSON.parse(await page.evaluate(() => window.polylight.app().sceneJson()));
+  const [sx, sy] = scene.room.size;
+  const panelLeft = await page.evaluate(() => document.getElementById('panel').getBoundingClientRect().left);
+  const points = [];
+  for (const w of [[sx * 0.5, sy * 0.15, 0], [sx * 0.8, sy * 0.3, 0], [sx * 0.35, sy * 0.5, 0], [0, sy * 0.5, 1.2]]) {
+    const css = await seen(page, w).catch(() => null);
+    if (css && css[0] > 5 && css[0] < panelLeft - 5 && css[1] > 5 && css[1] < 295) points.push(w);
+    if (points.length === 2) break;
+  }
+  assert.equal(points.length, 2, 'two sample points in view');
+  const methods = await page.locator('#method option').evaluateAll((o) => o.map((x) => x.value));
+  const diffuse = methods.filter((m) => !m.includes('ltc') && m !== 'specular-reference');
+  assert.ok(diffuse.length >= 12, diffuse.join());
+  const cpuRef = new Map();
+  for (const m of diffuse) {
+    await page.selectOption('#method', m);
+    await settle(page);
+    assert.match(await page.locator('#stats').textContent(), new RegExp(` ${m}[ :]`));
+    assert.equal(await page.locator('[role=alert]').isHidden(), true, `${m}: ${await page.locator('#alert').textContent()}`);
+    for (const w of points) {
+      // device pixels at the size this method's picture settled at (web/src/main.ts: progressive resolution)
+      const dev = await page.evaluate((w) => window.polylight.app().project(w[0], w[1], w[2]), w);
+      const info = JSON.parse(await page.evaluate(([x, y]) => window.polylight.app().pixelInfo(x, y), dev));
+      assert.ok(info && Number.isFinite(info.lux) && info.lux > 0, `${m}: ${JSON.stringify(info)}`);
+      const key = info.point.join();
+      if (!cpuRef.has(key)) cpuRef.set(key, shadeSum(scene, info.point, info.normal, 'reference'));
+      const [want, tol, by] = ['auto', 'mc', 'reference'].includes(m)
+        ? [cpuRef.get(key), m === 'mc' ? 0.5 : 0.02, 'reference']
+        : [shadeSum(scene, info.point, info.normal, m), 0.01, m];
+      const rel = Math.abs(info.lux - want) / want;
+      console.log(`${m} at [${info.point.map((v) => v.toFixed(3))}]: GPU ${info.lux.toFixed(2)} lx, polylight shade (${by}) ${want.toFixed(2)} lx, relative difference ${rel.toExponential(2)}`);
+      assert.ok(rel < tol, `${m}: GPU ${info.lux} vs shade ${by} ${want}`);
+    }
+  }
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('a lost GPU device is recovered with the scene intact', async () => {
   const { page, context, errors } = await openApp(env, { width: 320, height: 200 });
   await settle(page);
