@@ -180,12 +180,14 @@ impl GpuDevice {
 }
 
 /// The GPU time of the illuminance passes, for the stats line ("frame time (GPU timestamp where
-/// available)", issue 5): the renderer's pass timer ([`Renderer::set_pass_timer`]: query 0 at the
-/// start of a frame's first illuminance pass, query 1 at the end of its last) around one
+/// available)", issue 5): the renderer's pass timer ([`Renderer::set_pass_timer`]: each illuminance
+/// pass's start and end, summed by [`crate::gpu::PassTimestamps::mapped_ms`]) around one
 /// `accumulate`, resolved into a buffer and read back without blocking — the page never waits for
 /// it; `render` reports the last reading that has arrived. One reading in flight at a time.
 struct PassTimer {
     ts: crate::gpu::PassTimestamps,
+    /// The passes the reading in flight timed ([`Renderer::timed_passes`]).
+    passes: u32,
     /// [`TIMER_IDLE`], [`TIMER_MAPPING`], or [`TIMER_MAPPED`] / [`TIMER_FAILED`] (set by the map
     /// callback; failed: a lost device, no more readings).
     state: Arc<AtomicU8>,
@@ -199,7 +201,7 @@ const TIMER_FAILED: u8 = 3;
 
 impl PassTimer {
     fn new(device: &wgpu::Device) -> PassTimer {
-        PassTimer { ts: crate::gpu::PassTimestamps::new(device), state: Arc::new(AtomicU8::new(TIMER_IDLE)), last_ms: None }
+        PassTimer { ts: crate::gpu::PassTimestamps::new(device), passes: 0, state: Arc::new(AtomicU8::new(TIMER_IDLE)), last_ms: None }
     }
 
     /// Takes a reading that has arrived (none for a pair out of order, as a timer reset gives).
@@ -207,16 +209,21 @@ impl PassTimer {
         if self.state.load(Ordering::Acquire) != TIMER_MAPPED {
             return;
         }
-        let ms = self.ts.mapped_ms(queue);
+        let ms = self.ts.mapped_ms(queue, self.passes);
         self.state.store(TIMER_IDLE, Ordering::Release);
         if ms.is_some() {
             self.last_ms = ms;
         }
     }
 
-    /// Resolves the queries the frame's passes wrote and starts reading them back.
-    fn request(&self, device: &wgpu::Device, queue: &wgpu::Queue) {
-        self.ts.submit_readback(device, queue);
+    /// Resolves the queries that the frame's `passes` timed passes wrote and starts reading them
+    /// back (nothing when the frame computed nothing).
+    fn request(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, passes: u32) {
+        if passes == 0 {
+            return;
+        }
+        self.passes = passes;
+        self.ts.submit_readback(device, queue, passes);
         self.state.store(TIMER_MAPPING, Ordering::Release);
         let state = self.state.clone();
         self.ts.read.slice(..).map_async(wgpu::MapMode::Read, move |r| {
@@ -580,8 +587,9 @@ impl App {
             let done = self.renderer.accumulate(1);
             self.renderer.set_pass_timer(None);
             done.map_err(js_err)?;
-            if let (true, Some(t)) = (is_timed, self.timer.as_ref()) {
-                t.request(self.renderer.device(), self.renderer.queue());
+            let passes = self.renderer.timed_passes();
+            if let (true, Some(t)) = (is_timed, self.timer.as_mut()) {
+                t.request(self.renderer.device(), self.renderer.queue(), passes);
             }
         }
         if need_ref && r0 < progressive_cap(Method::Reference) {

@@ -355,10 +355,11 @@ fn timed_frame(r: &mut Renderer, qs: Option<&Timer>) -> Result<f64, String> {
     r.accumulate(1)?;
     let dev = r.device().clone();
     if let Some(q) = qs {
-        q.submit_readback(&dev, r.queue());
+        let passes = r.timed_passes();
+        q.submit_readback(&dev, r.queue(), passes);
         q.read.slice(..).map_async(wgpu::MapMode::Read, |_| {});
         dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
-        Ok(q.mapped_ms(r.queue()).unwrap_or(0.0))
+        q.mapped_ms(r.queue(), passes).ok_or_else(|| format!("bench: the timestamp queries of {passes} illuminance passes gave no reading"))
     } else {
         dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
         Ok(t0.elapsed().as_secs_f64() * 1e3)
@@ -1042,7 +1043,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
     s += "- `light-plane`: per luminaire, points on the light plane, 1e-7 m, 1e-5 m and 1 mm off it on both sides, with normals facing it, in it (the horizon) and 1° past it.\n";
     s += "- `work-plane`: per luminaire, 2 m above a 4 m × 4 m work plane; `eavg_rel` = |Eavg − Eavg_ref| / Eavg_ref.\n";
     s += "- GPU sizes, frames: as the command says (defaults 1280×720 and 1920×1080, 10 timed frames with timestamps, 30 without; `office-24` at the first size only; the GPU `reference` (one frame) in `office` at the first size only).\n";
-    s += "- `office`: the standard room `public/scenes/office.json` on the GPU; `office-24`: the same room with 24 luminaires (6 × 4 grid). Accuracy at sampled pixels against the CPU `reference` at the pixels' world points; `ms` = GPU time of the illuminance pass per frame (`timer`: `timestamp` = timestamp queries, median of the timed frames; `wall` = median submit-to-done wall time over 30 frames after warm-up; the methods of a room and size interleaved in rounds — per round and method one warm-up frame, then the timed one — so that load from elsewhere on the machine falls on all alike).\n";
+    s += "- `office`: the standard room `public/scenes/office.json` on the GPU; `office-24`: the same room with 24 luminaires (6 × 4 grid). Accuracy at sampled pixels against the CPU `reference` at the pixels' world points; `ms` = GPU time of the illuminance pass per frame (`timer`: `timestamp` = timestamp queries, the sum over the frame's illuminance passes of each one's start to end — not the gaps between the submissions of its bands —, median of the timed frames; `wall` = median submit-to-done wall time over 30 frames after warm-up; the methods of a room and size interleaved in rounds — per round and method one warm-up frame, then the timed one — so that load from elsewhere on the machine falls on all alike).\n";
     s += "- CPU rows (`device` = cpu): `width` × `height` = the number of points evaluated, `ms` = wall time of one pass over them (`near-field`: the methods timed in 5 interleaved rounds, each method's fastest round), `timer` = wall, `evals_per_s` = luminaire-point evaluations per second; `points` (every row) = the lit points or sampled pixels (E_ref > 1 % of the case's largest) that the errors are over.\n";
     s += "- `near-field-glossy` (issue 7): per luminaire, near-field points seen by an eye — the mirror view of the direction to the polygon's closest point, and 30°, 70°, 88° from the normal on its side — on glossy materials (perceptual roughness 0.1, 0.3, 0.6; F₀ 0.04; albedo 0.5); the luminance towards the eye (cd/m²) of `cubature+ltc` and the diffuse-only ρE/π of `cubature` and `cubature-adaptive` against `specular-reference` converged on the CPU (src/bench/glossy.rs). `near-field-specular`: the specular term alone (albedo 0). `evals_per_s` = luminance evaluations per second.\n";
     s += "- `office-glossy`: `public/scenes/office_glossy.json` on the GPU (`office-glossy-24`: the same room with 24 luminaires, first size only): per pixel luminance towards the camera of `point`, `cubature` (ρE/π) and `cubature+ltc` against `specular-reference` accumulated on the GPU (its E from its first frame, the specular term over all of them); the `specular-reference` row's errors are its own estimated MC noise and its `ms` the median of its frames, nearly all of them after the first (which also computes E).\n";

@@ -201,9 +201,11 @@ pub struct Renderer {
     gbuf_dirty: bool,
     seed: u32,
     band_pixels: u32,
-    /// When set, every illuminance frame writes its start (query 0, first band's pass) and end
-    /// (query 1, last band's pass) timestamps (`polylight bench`, [`Renderer::set_pass_timer`]).
+    /// When set, every illuminance pass writes its start and end timestamps, pass k into queries
+    /// 2k and 2k + 1 ([`Renderer::set_pass_timer`], [`PassTimestamps`]).
     pass_timer: Option<wgpu::QuerySet>,
+    /// Illuminance passes timed since the last `accumulate` began ([`Renderer::timed_passes`]).
+    timed_passes: std::cell::Cell<u32>,
 }
 
 fn storage_entry(binding: u32, vis: wgpu::ShaderStages, read_only: bool) -> wgpu::BindGroupLayoutEntry {
@@ -383,6 +385,7 @@ impl Renderer {
             seed: 0x9e37_79b9,
             band_pixels: BAND_PIXELS,
             pass_timer: None,
+            timed_passes: std::cell::Cell::new(0),
         }
     }
 
@@ -599,10 +602,33 @@ impl Renderer {
         self.reset();
     }
 
-    /// A timestamp query set (≥ 2 queries, device with `TIMESTAMP_QUERY`) that every illuminance pass
-    /// writes its start (query 0) and end (query 1) to; `None` stops it.
+    /// A timestamp query set of [`PASS_TIMER_PAIRS`] pairs (device with `TIMESTAMP_QUERY`;
+    /// [`PassTimestamps::set`]): each illuminance pass k of a frame writes its start into query 2k
+    /// and its end into 2k + 1; passes past the last pair share it (its start the first one's, its
+    /// end the last one's). `None` stops it.
     pub fn set_pass_timer(&mut self, q: Option<wgpu::QuerySet>) {
         self.pass_timer = q;
+        self.timed_passes.set(0);
+    }
+
+    /// How many illuminance passes the last `accumulate` (or `accumulate_reference`) timed: what
+    /// [`PassTimestamps::submit_readback`] and [`PassTimestamps::mapped_ms`] take. 0 without a pass
+    /// timer or when that call had nothing to compute.
+    pub fn timed_passes(&self) -> u32 {
+        self.timed_passes.get()
+    }
+
+    /// The timestamp writes of the next illuminance pass (see [`Renderer::set_pass_timer`]).
+    fn pass_timestamps(&self) -> Option<wgpu::ComputePassTimestampWrites<'_>> {
+        let q = self.pass_timer.as_ref()?;
+        let k = self.timed_passes.get();
+        self.timed_passes.set(k.saturating_add(1));
+        let i = k.min(PASS_TIMER_PAIRS - 1);
+        Some(wgpu::ComputePassTimestampWrites {
+            query_set: q,
+            beginning_of_pass_write_index: (k < PASS_TIMER_PAIRS).then_some(2 * i),
+            end_of_pass_write_index: Some(2 * i + 1),
+        })
     }
 
     pub fn camera(&self) -> Camera {
@@ -833,6 +859,7 @@ impl Renderer {
     /// Computes the current method's illuminance: once for deterministic methods (further calls do
     /// nothing until something changes), `frames` more frames for progressive ones.
     pub fn accumulate(&mut self, frames: u32) -> Result<(), String> {
+        self.timed_passes.set(0);
         let m = self.method;
         let done = self.frames;
         let n = self.accumulate_into(m, false, done, frames)?;
@@ -842,6 +869,7 @@ impl Renderer {
 
     /// Accumulates `frames` more frames of `reference` for the difference view.
     pub fn accumulate_reference(&mut self, frames: u32) -> Result<(), String> {
+        self.timed_passes.set(0);
         let done = self.ref_frames;
         let n = self.accumulate_into(Method::Reference, true, done, frames)?;
         self.ref_frames = n;
@@ -852,7 +880,7 @@ impl Renderer {
         if let Method::AutoLtc { tol_permille } = m {
             return self.accumulate_auto_ltc(m, Method::Auto { tol_permille }, done);
         }
-        self.accumulate_timed(m, reference, done, frames, true)
+        self.accumulate_timed(m, reference, done, frames)
     }
 
     /// Rows per band: bands of about BAND_PIXELS pixels (whole 8-row workgroups), one submission each
@@ -899,14 +927,13 @@ impl Renderer {
 
     /// `auto+ltc` (deterministic): `auto`'s passes into the accumulator, then per band and group of ≤ 32
     /// luminaires its specular passes (shaders/auto_ltc.wgsl, its execution note) into `spec_accum`:
-    /// clear the list, classify, indirect size, the full tier over the list. The pass timer's end is in
-    /// the last band's last full-tier pass.
+    /// clear the list, classify, indirect size, the full tier over the list.
     fn accumulate_auto_ltc(&mut self, m: Method, diffuse: Method, done: u32) -> Result<u32, String> {
         if done > 0 {
             return Ok(done);
         }
         self.pipeline(m)?;
-        self.accumulate_timed(diffuse, false, 0, 1, false)?;
+        self.accumulate_timed(diffuse, false, 0, 1)?;
         let band = self.band_rows();
         self.ensure_auto_work(band);
         let mut common = self.illum_entries(&self.accum);
@@ -926,7 +953,7 @@ impl Renderer {
         let mut y0 = 0;
         while y0 < self.height {
             let rows = band.min(self.height - y0);
-            for (ci, &(l0, l1)) in chunks.iter().enumerate() {
+            for &(l0, l1) in &chunks {
                 let mut fu = self.frame_uniform(0, 1);
                 fu.params[3] = y0;
                 fu.lrange = [l0, l1, 0, 0];
@@ -935,25 +962,19 @@ impl Renderer {
                 let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("auto+ltc specular") });
                 enc.clear_buffer(&self.auto_work, 0, Some(16));
                 {
-                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto+ltc classify"), timestamp_writes: None });
+                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto+ltc classify"), timestamp_writes: self.pass_timestamps() });
                     pass.set_pipeline(&self.pipelines[&key]);
                     pass.set_bind_group(0, &bg, &[]);
                     pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
                 }
                 {
-                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto+ltc indirect size"), timestamp_writes: None });
+                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto+ltc indirect size"), timestamp_writes: self.pass_timestamps() });
                     pass.set_pipeline(&self.pipelines[&format!("{key}/auto_dispatch_args")]);
                     pass.set_bind_group(0, &bg_args, &[]);
                     pass.dispatch_workgroups(1, 1, 1);
                 }
                 {
-                    let last = y0 + rows >= self.height && ci + 1 == chunks.len();
-                    let tw = self.pass_timer.as_ref().filter(|_| last).map(|q| wgpu::ComputePassTimestampWrites {
-                        query_set: q,
-                        beginning_of_pass_write_index: None,
-                        end_of_pass_write_index: Some(1),
-                    });
-                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto+ltc full tier"), timestamp_writes: tw });
+                    let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto+ltc full tier"), timestamp_writes: self.pass_timestamps() });
                     pass.set_pipeline(&self.pipelines[&format!("{key}/auto_ltc_full")]);
                     pass.set_bind_group(0, &bg, &[]);
                     pass.dispatch_workgroups_indirect(&self.auto_args, 0);
@@ -965,9 +986,8 @@ impl Renderer {
         Ok(1)
     }
 
-    /// [`Renderer::accumulate_into`] for every method but `auto+ltc`; `timer_end`: whether the last
-    /// pass writes the pass timer's end (`auto+ltc`'s specular pass writes it after `auto`'s).
-    fn accumulate_timed(&mut self, m: Method, reference: bool, done: u32, frames: u32, timer_end: bool) -> Result<u32, String> {
+    /// [`Renderer::accumulate_into`] for every method but `auto+ltc`.
+    fn accumulate_timed(&mut self, m: Method, reference: bool, done: u32, frames: u32) -> Result<u32, String> {
         let progressive = shaders::is_progressive(m);
         if !progressive && done > 0 {
             return Ok(done);
@@ -1034,26 +1054,20 @@ impl Renderer {
             let mut y0 = 0;
             while y0 < self.height {
                 let rows = band.min(self.height - y0);
-                for (ci, &(l0, l1)) in chunks.iter().enumerate() {
+                for &(l0, l1) in &chunks {
                     let mut fu = self.frame_uniform(done + f, samples);
                     fu.params[3] = y0;
                     fu.lrange = [l0, l1, 0, 0];
                     fu.method = shaders::method_word(m);
                     self.queue.write_buffer(&self.frame_buf, 0, bytemuck::bytes_of(&fu));
                     let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("illum") });
-                    let (first, last) = (y0 == 0 && ci == 0, timer_end && y0 + rows >= self.height && ci + 1 == chunks.len());
                     if matches!(m, Method::Auto { .. }) {
-                        self.encode_auto(&key, &mut enc, &bg, bg_lists.as_ref().unwrap_or(&bg), rows, first, last);
+                        self.encode_auto(&key, &mut enc, &bg, bg_lists.as_ref().unwrap_or(&bg), rows);
                         self.queue.submit([enc.finish()]);
                         continue;
                     }
                     {
-                        let tw = self.pass_timer.as_ref().filter(|_| first || last).map(|q| wgpu::ComputePassTimestampWrites {
-                            query_set: q,
-                            beginning_of_pass_write_index: if first { Some(0) } else { None },
-                            end_of_pass_write_index: if last { Some(1) } else { None },
-                        });
-                        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("illum"), timestamp_writes: tw });
+                        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("illum"), timestamp_writes: self.pass_timestamps() });
                         pass.set_pipeline(if m == Method::SpecularReference && done + f > 0 { &self.pipelines[&more_key] } else { pipeline });
                         pass.set_bind_group(0, &bg, &[]);
                         pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
@@ -1068,33 +1082,25 @@ impl Renderer {
 
     /// `auto`'s passes of one band and luminaire group (shaders/auto.wgsl, its execution note): clear
     /// the lists, classify every pixel (the point tier accumulated), turn the lists' lengths into
-    /// indirect sizes, then the Gauss rules (gauss4, gauss5), the clipped point and the near field over their lists only. The pass timer's start is
-    /// in the first band's classify pass, its end in the last band's near-field pass.
-    /// `bg_lists` binds a spare buffer in place of the indirect sizes.
-    fn encode_auto(&self, key: &str, enc: &mut wgpu::CommandEncoder, bg: &wgpu::BindGroup, bg_lists: &wgpu::BindGroup, rows: u32, first: bool, last: bool) {
+    /// indirect sizes, then the Gauss rules (gauss4, gauss5), the clipped point and the near field over
+    /// their lists only. `bg_lists` binds a spare buffer in place of the indirect sizes.
+    fn encode_auto(&self, key: &str, enc: &mut wgpu::CommandEncoder, bg: &wgpu::BindGroup, bg_lists: &wgpu::BindGroup, rows: u32) {
         let pipe = |entry: &str| &self.pipelines[&format!("{key}/{entry}")];
         enc.clear_buffer(&self.auto_work, 0, Some(16));
-        let tw = |begin: bool, end: bool| {
-            self.pass_timer.as_ref().filter(|_| begin || end).map(|q| wgpu::ComputePassTimestampWrites {
-                query_set: q,
-                beginning_of_pass_write_index: if begin { Some(0) } else { None },
-                end_of_pass_write_index: if end { Some(1) } else { None },
-            })
-        };
         {
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto classify"), timestamp_writes: tw(first, false) });
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto classify"), timestamp_writes: self.pass_timestamps() });
             pass.set_pipeline(&self.pipelines[key]);
             pass.set_bind_group(0, bg, &[]);
             pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
         }
         {
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto indirect sizes"), timestamp_writes: None });
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("auto indirect sizes"), timestamp_writes: self.pass_timestamps() });
             pass.set_pipeline(pipe("auto_dispatch_args"));
             pass.set_bind_group(0, bg, &[]);
             pass.dispatch_workgroups(1, 1, 1);
         }
         for (entry, offset, label) in [("auto_gauss", 0u64, "auto gauss rules"), ("auto_clipped", 32, "auto clipped point"), ("auto_near", 16, "auto near field")] {
-            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(label), timestamp_writes: tw(false, last && entry == "auto_near") });
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some(label), timestamp_writes: self.pass_timestamps() });
             pass.set_pipeline(pipe(entry));
             pass.set_bind_group(0, bg_lists, &[]);
             pass.dispatch_workgroups_indirect(&self.auto_args, offset);
@@ -1403,9 +1409,16 @@ async fn map_read(device: &wgpu::Device, buf: &wgpu::Buffer) -> Result<Vec<u8>, 
     Ok(data)
 }
 
+/// Timestamp pairs of [`PassTimestamps`]: a frame's first 1023 illuminance passes are timed each on
+/// its own, the rest together in the last pair. `auto` at 1920×1080 has 5 passes in each of 32 bands.
+pub const PASS_TIMER_PAIRS: u32 = 1024;
+
 /// Timestamp queries of the illuminance passes ([`Renderer::set_pass_timer`] takes `set`): the query
-/// set (query 0 the first pass's start, 1 the last pass's end) and the buffers to resolve and read them
-/// back. `polylight bench` waits for the reading; the page's stats line does not (src/web.rs).
+/// set (pass k's start in query 2k, its end in 2k + 1) and the buffers to resolve and read them back.
+/// A frame's GPU time is the sum over its passes of end − start: the shading work, not the gaps
+/// between the submissions of its bands (on a fast GPU a band's work can take less time than
+/// submitting it, so first start to last end would time the CPU). `polylight bench` waits for the
+/// reading; the page's stats line does not (src/web.rs).
 pub struct PassTimestamps {
     pub set: wgpu::QuerySet,
     pub resolve: wgpu::Buffer,
@@ -1416,40 +1429,55 @@ pub struct PassTimestamps {
 impl PassTimestamps {
     /// On a device with `TIMESTAMP_QUERY`.
     pub fn new(device: &wgpu::Device) -> PassTimestamps {
-        let set = device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("pass timer"), ty: wgpu::QueryType::Timestamp, count: 2 });
+        let n = 2 * PASS_TIMER_PAIRS;
+        let set = device.create_query_set(&wgpu::QuerySetDescriptor { label: Some("pass timer"), ty: wgpu::QueryType::Timestamp, count: n });
         let resolve = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pass timer (resolved)"),
-            size: 16,
+            size: 8 * n as u64,
             usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
             mapped_at_creation: false,
         });
         let read = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("pass timer (read back)"),
-            size: 16,
+            size: 8 * n as u64,
             usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
             mapped_at_creation: false,
         });
         PassTimestamps { set, resolve, read }
     }
 
-    /// Resolves the two queries the passes wrote into `read` (submitted).
-    pub fn submit_readback(&self, device: &wgpu::Device, queue: &wgpu::Queue) {
+    /// Pairs written by `passes` timed passes ([`Renderer::timed_passes`]).
+    fn pairs(passes: u32) -> u32 {
+        passes.min(PASS_TIMER_PAIRS)
+    }
+
+    /// Resolves the queries that `passes` timed passes wrote into `read` (submitted); nothing for 0.
+    pub fn submit_readback(&self, device: &wgpu::Device, queue: &wgpu::Queue, passes: u32) {
+        let q = 2 * Self::pairs(passes);
+        if q == 0 {
+            return;
+        }
         let mut enc = device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("pass timer read-back") });
-        enc.resolve_query_set(&self.set, 0..2, &self.resolve, 0);
-        enc.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 16);
+        enc.resolve_query_set(&self.set, 0..q, &self.resolve, 0);
+        enc.copy_buffer_to_buffer(&self.resolve, 0, &self.read, 0, 8 * q as u64);
         queue.submit([enc.finish()]);
     }
 
-    /// From the mapped `read` buffer (unmapped after): (end − start) ticks × the queue's period, ms;
-    /// `None` when the mapping cannot be read or the end is not after the start.
-    pub fn mapped_ms(&self, queue: &wgpu::Queue) -> Option<f64> {
-        let ticks: Option<[u64; 2]> = self.read.slice(..).get_mapped_range().ok().map(|data| {
+    /// From the mapped `read` buffer (unmapped after; not touched for 0 passes): Σ over the `passes` timed passes of
+    /// (end − start) ticks × the queue's period, ms; `None` when the mapping cannot be read, no pass
+    /// was timed, a pass ends before it starts (a reading out of order) or every pass took 0 ticks.
+    pub fn mapped_ms(&self, queue: &wgpu::Queue, passes: u32) -> Option<f64> {
+        let n = Self::pairs(passes) as usize;
+        if n == 0 {
+            return None; // nothing was resolved or mapped
+        }
+        let ticks: Option<u64> = self.read.slice(..).get_mapped_range().ok().and_then(|data| {
             let v: &[u64] = bytemuck::cast_slice(&data);
-            [v[0], v[1]]
+            v[..2 * n].chunks_exact(2).try_fold(0u64, |sum, p| p[1].checked_sub(p[0]).map(|d| sum.saturating_add(d)))
         });
         self.read.unmap();
-        let [t0, t1] = ticks?;
-        (t1 > t0).then(|| (t1 - t0) as f64 * queue.get_timestamp_period() as f64 * 1e-6)
+        let ticks = ticks.filter(|&t| t > 0)?;
+        Some(ticks as f64 * queue.get_timestamp_period() as f64 * 1e-6)
     }
 }
 
