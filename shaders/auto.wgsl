@@ -82,7 +82,7 @@ fn auto_point(li: u32, p: vec3f, nu: vec3f, sum: f32) -> f32 {
     }
     let g = guard_point_at(li, p, nu, hp);
     let e = dim * point_light_at(li, g.xyz, nu, pos, 1.0);
-    if (e > 0.0 && e < 3.0e38) {
+    if (sane(e)) {
         return e;
     }
     return -b;
@@ -315,7 +315,7 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u) {
         let bit = 1u << (i - l0);
         if (tier == 0u) {
             // (ei includes the dimming; shading::sanitize as in illum_main)
-            if (ei > 0.0 && ei < 3.0e38) {
+            if (sane(ei)) {
                 acc = acc + ei;
             }
         } else if (tier == 1u) {
@@ -415,7 +415,7 @@ fn auto_list_pass(k: u32, tier: u32) {
             auto_levels = select(1u, 2u, ((it.z >> bi) & 1u) != 0u);
             v = adaptive_illuminance(li, p, n, &rng);
         }
-        if (v > 0.0 && v < 3.0e38) {
+        if (sane(v)) {
             acc = acc + v * lums[li].pos.w;
         }
     }

@@ -17,7 +17,7 @@ const AUTO_LTC_BETA_GAIN: f32 = 2.0; // auto_ltc::BETA_GAIN
 fn ltc_lazy_e(li: u32, qy: Query) -> f32 {
     let e = point_light_at(li, qy.p, qy.n, lums[li].pos.xyz, 1.0);
     var t = 3u;
-    if (e > 0.0 && e < 3.0e38) {
+    if (sane(e)) {
         t = auto_tier(li, qy.p, auto_tol());
     }
     if (t == 0u) {
@@ -199,7 +199,7 @@ fn auto_ltc_classify(@builtin(global_invocation_id) gid: vec3u) {
         let dim = lums[li].pos.w;
         let c = auto_ltc_c[li - l0];
         if (c.y >= 0.0 && dim * c.y <= allowance) {
-            if (c.x > 0.0 && c.x < 3.0e38) {
+            if (sane(c.x)) {
                 s = s + dim * c.x;
             }
         } else {
@@ -241,7 +241,7 @@ fn auto_ltc_full(@builtin(global_invocation_id) gid: vec3u) {
         let qy = make_query(li, x.p, x.n);
         if (qy.valid && qy.nclip > 0u) {
             let v = cubature_ltc_spec(li, qy, x.v, x.f0, -1.0);
-            if (v > 0.0 && v < 3.0e38) {
+            if (sane(v)) {
                 s = s + v * lums[li].pos.w;
             }
         }

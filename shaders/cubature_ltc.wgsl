@@ -105,7 +105,7 @@ fn cubature_ltc_spec(li: u32, qy: Query, lv: LtcView, f0: f32, e_in: f32) -> f32
             if (den != 0.0) {
                 ts = dot(pos - qy.p, nadir) / den;
             }
-            if (!(ts > 0.0 && ts < 3.0e38)) {
+            if (!sane(ts)) {
                 continue;
             }
             if (!inside_clip(m, nadir, qy.p + w * ts)) {
@@ -144,7 +144,7 @@ fn cubature_ltc_spec(li: u32, qy: Query, lv: LtcView, f0: f32, e_in: f32) -> f32
         e = ltc_lazy_e(li, qy);
     }
     var lbar = 0.0;
-    if (pp > 0.0 && e > 0.0 && pp < 3.0e38) {
+    if (e > 0.0 && sane(pp)) {
         lbar = e / pp;
     }
     let dl = mm[2];
@@ -156,7 +156,7 @@ fn cubature_ltc_spec(li: u32, qy: Query, lv: LtcView, f0: f32, e_in: f32) -> f32
         tt = dot(pos - qy.p, nadir) / den;
     }
     var hit = qy.p + dir * (1e3 * max(lums[li].extra.z, 1.0));
-    if (tt > 0.0 && tt < 3.0e38) {
+    if (sane(tt)) {
         hit = qy.p + dir * tt;
     }
     let foot = hit - nadir * dot(hit - pos, nadir);
@@ -176,7 +176,7 @@ fn cubature_ltc_spec(li: u32, qy: Query, lv: LtcView, f0: f32, e_in: f32) -> f32
     if (lo > 0.0 && wo.z > 0.0) {
         let d_rp = wo.z / lo / 3.141592653589793 * abs(determinant(cell.minv)) / (lo * lo * lo);
         let uu = LTC_BLEND_GAIN * ff / (d_rp * omega_p);
-        if (uu >= 0.0 && uu < 3.0e38) {
+        if (uu == 0.0 || sane(uu)) {
             u = min(uu, 1.0);
         }
     }
@@ -215,10 +215,10 @@ fn gloss_main(@builtin(global_invocation_id) gid: vec3u) {
     for (var li = 0u; li < nlum; li = li + 1u) {
         let g = cubature_ltc(li, p, n, lv, f0);
         let dim = lums[li].pos.w;
-        if (g.e > 0.0 && g.e < 3.0e38) {
+        if (sane(g.e)) {
             e = e + g.e * dim;
         }
-        if (g.spec > 0.0 && g.spec < 3.0e38) {
+        if (sane(g.spec)) {
             s = s + g.spec * dim;
         }
     }

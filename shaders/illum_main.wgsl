@@ -19,7 +19,7 @@ fn illum_main(@builtin(global_invocation_id) gid: vec3u) {
     for (var li = lr.x; li < lr.y; li = li + 1u) {
         let v = method_illuminance(li, p, n, &rng);
         // shading::sanitize: a method never contributes NaN, Inf or a negative value.
-        if (v > 0.0 && v < 3.0e38) {
+        if (sane(v)) {
             e = e + v * lums[li].pos.w;
         }
     }

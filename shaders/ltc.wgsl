@@ -111,7 +111,7 @@ fn ltc_integral(acc: LtcSum) -> f32 {
     }
     let s = acc.s + ltc_edge_z(acc.prev, acc.first);
     let e = abs(s) / (2.0 * 3.14159265358979);
-    if (!(e >= 0.0) || e > 3.0e38) {
+    if (!sane(e)) {
         return 0.0;
     }
     return clamp(e, 0.0, 1.0);

@@ -90,7 +90,7 @@ fn seed_for(p: vec3f, n: vec3f, salt: u32) -> vec2u {
 
 fn normalize_or(v: vec3f, fb: vec3f) -> vec3f {
     let l = length(v);
-    if (l > 0.0 && l < 3.0e38) {
+    if (sane(l)) {
         return v / l;
     }
     return fb;

@@ -141,7 +141,7 @@ fn spec_reference(li: u32, p: vec3f, n: vec3f, eye: vec3f, rough: f32, f0: f32, 
             let den = dot(w, nadir);
             if (den != 0.0) {
                 let tt = dot(pos - qy.p, nadir) / den;
-                if (tt > 0.0 && tt < 3.0e38) {
+                if (sane(tt)) {
                     let xh = qy.p + w * tt;
                     var inside = true;
                     for (var i = 0u; i < m; i = i + 1u) {
@@ -206,12 +206,12 @@ fn spec_ref_pixel(gid: vec3u, with_e: bool) {
         let dim = lums[li].pos.w;
         if (with_e) {
             let v = method_illuminance(li, p, n, &rng);
-            if (v > 0.0 && v < 3.0e38) {
+            if (sane(v)) {
                 e = e + v * dim;
             }
         }
         let sp = spec_reference(li, p, n, eye, rough, f0, &rng);
-        if (sp > 0.0 && sp < 3.0e38) {
+        if (sane(sp)) {
             s = s + sp * dim;
         }
     }

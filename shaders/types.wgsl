@@ -5,6 +5,16 @@ const PI: f32 = 3.14159265358979;
 const MAX_VERTS: u32 = 32u;
 const MAX_CLIP: u32 = 33u;
 
+// shading::sanitize's test, which every method's value passes before it is summed: x is a number in
+// (0, 3e38), neither NaN, nor ±Inf, nor ≤ 0. Tested on the bits (positive floats order as their bit
+// patterns; 0x7f61b1e6 is 3e38), because WGSL lets an implementation assume that no NaN or Inf is
+// present (https://www.w3.org/TR/WGSL/#floating-point-evaluation): a compiler that does may fold or
+// invert a float comparison with a NaN (`!(x > 0)` into `x <= 0`), never an integer one. The same
+// answer as `x > 0.0 && x < 3.0e38` for every x under IEEE rules.
+fn sane(x: f32) -> bool {
+    return bitcast<u32>(x) - 1u < 0x7f61b1e5u;
+}
+
 struct Frame {
     cam_pos: vec4f,   // xyz; w = tan(fov_y/2)·aspect
     cam_right: vec4f, // w = tan(fov_y/2)
