@@ -53,7 +53,7 @@ fn ltc_integral_matches_cpu() {
         }
     }
     let src = format!(
-        "@group(0) @binding(0) var<storage, read> ltc_table: array<vec4f>;\n\
+        "{}\n@group(0) @binding(0) var<storage, read> ltc_table: array<vec4f>;\n\
          @group(0) @binding(1) var<storage, read> queries: array<vec4f>;\n\
          @group(0) @binding(2) var<storage, read_write> results: array<vec4f>;\n{}\n\
          @compute @workgroup_size(64) fn main(@builtin(global_invocation_id) gid: vec3u) {{\n\
@@ -74,6 +74,7 @@ fn ltc_integral_matches_cpu() {
            }}\n\
            results[i] = vec4f(ltc_integral(acc), c.norm, c.fresnel, 0.0);\n\
          }}",
+        shaders::TYPES, // (types.wgsl precedes ltc.wgsl in every composition: `sane`)
         shaders::LTC
     );
     validate("ltc.wgsl (test)", &src);
