@@ -585,9 +585,9 @@ impl App {
             let is_timed = timed.is_some();
             self.renderer.set_pass_timer(timed);
             let done = self.renderer.accumulate(1);
+            let passes = self.renderer.timed_passes();
             self.renderer.set_pass_timer(None);
             done.map_err(js_err)?;
-            let passes = self.renderer.timed_passes();
             if let (true, Some(t)) = (is_timed, self.timer.as_mut()) {
                 t.request(self.renderer.device(), self.renderer.queue(), passes);
             }

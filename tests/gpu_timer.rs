@@ -57,6 +57,10 @@ fn every_illuminance_pass_is_timed_and_the_sum_is_within_the_frame() {
         assert!(ms.is_finite() && ms > 0.0, "{}: {ms} ms", m.name());
         // the passes ran within the frame's submit-to-done wall time
         assert!(ms <= wall + 0.5, "{}: {ms} ms of passes in a frame of {wall} ms", m.name());
+        // the count stays the last accumulate's when the timer is taken away after it (src/web.rs)
+        r.set_pass_timer(None);
+        assert_eq!(r.timed_passes(), want);
+        r.set_pass_timer(Some(ts.set.clone()));
     }
     // a deterministic method already computed computes (and times) nothing
     timed_frame(&mut r, &ts, Method::Point);

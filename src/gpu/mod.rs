@@ -608,7 +608,6 @@ impl Renderer {
     /// end the last one's). `None` stops it.
     pub fn set_pass_timer(&mut self, q: Option<wgpu::QuerySet>) {
         self.pass_timer = q;
-        self.timed_passes.set(0);
     }
 
     /// How many illuminance passes the last `accumulate` (or `accumulate_reference`) timed: what
