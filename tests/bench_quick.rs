@@ -93,3 +93,14 @@ fn quick_bench_outputs_are_complete_and_finite() {
         assert!(c["rel"].as_array().unwrap().iter().all(|v| v.as_f64().is_some_and(|x| x.is_finite())), "{c}");
     }
 }
+
+/// A bad `--band-pixels` (and any bad argument) is one error line and exit status 2, before anything runs.
+#[test]
+fn bench_refuses_a_bad_band_size() {
+    for bad in [&["--band-pixels", "10"][..], &["--band-pixels", "many"], &["--band-pixels"]] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_polylight")).arg("bench").args(bad).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{bad:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--band-pixels needs a whole number 64 to 67108864"), "{bad:?}: {err}");
+    }
+}

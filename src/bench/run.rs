@@ -30,6 +30,9 @@ pub struct Options {
     /// Only these photometric files (names as in tests/data or ../shared/photometry); None: all
     /// (`--quick`: [`QUICK_FILES`]).
     pub luminaires: Option<Vec<String>>,
+    /// Pixels per illuminance submission (`--band-pixels`; default [`crate::gpu::BAND_PIXELS`]):
+    /// to measure on a GPU what the band's submissions cost (src/gpu/mod.rs, the bands of rows).
+    pub band_pixels: Option<u32>,
 }
 
 /// One result row; the first 13 fields are the issue's, the rest extra.
@@ -401,13 +404,17 @@ fn gpu_times(r: &mut Renderer, methods: &[Method], qs: Option<&Timer>, warm: u32
 }
 
 #[allow(clippy::too_many_arguments)]
-fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: &[GpuRoom], sizes: &[(u32, u32)], quick: bool, frames_opt: Option<u32>, log: &mut dyn FnMut(&str)) -> Result<(), String> {
+fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: &[GpuRoom], sizes: &[(u32, u32)], quick: bool, frames_opt: Option<u32>, band_pixels: Option<u32>, log: &mut dyn FnMut(&str)) -> Result<(), String> {
     let (device, queue, desc, granted) = crate::gpu::native::headless_device_with(wgpu::Features::TIMESTAMP_QUERY)?;
     cx.adapter = desc.clone();
     log(&format!("adapter: {desc}"));
     let has_ts = granted.contains(wgpu::Features::TIMESTAMP_QUERY);
     let qs = has_ts.then(|| Timer::new(&device));
     let mut r = Renderer::new(device, queue, wgpu::TextureFormat::Rgba8Unorm);
+    if let Some(n) = band_pixels {
+        r.set_band_pixels(n);
+        log(&format!("illuminance in bands of about {n} pixels"));
+    }
     if let Some(q) = &qs {
         r.set_pass_timer(Some(q.set.clone()));
     }
@@ -791,7 +798,7 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
     }
     let gpu_methods: Vec<Method> = methods.iter().copied().filter(|m| crate::gpu::shaders::method_source(*m).is_some()).collect();
     let t_gpu = Instant::now();
-    if let Err(e) = gpu_cases(&mut cx, &gpu_methods, &rooms, &glossy_rooms, &sizes, o.quick, o.frames, log) {
+    if let Err(e) = gpu_cases(&mut cx, &gpu_methods, &rooms, &glossy_rooms, &sizes, o.quick, o.frames, o.band_pixels, log) {
         log(&format!("GPU cases skipped: {e}"));
         cx.notes.push(format!("GPU cases skipped: {e}"));
     }

@@ -10,7 +10,7 @@ commands:
          [--view shaded|illuminance|difference] [--frames N]   render the scene on the GPU (headless)
   grid SCENE.json [--method M] [--height H] [--spacing S] [--csv OUT]   work-plane Eavg/Emin/Emax/U0
   bench [--quick] [--out DIR]            speed and accuracy of every method (default out bench/results/)
-        [--sizes WxH,WxH...] [--frames N] [--luminaires FILE,FILE...]
+        [--sizes WxH,WxH...] [--frames N] [--luminaires FILE,FILE...] [--band-pixels N]
 ";
 
 fn main() -> ExitCode {

@@ -7,10 +7,13 @@
 //! adapter such as lavapipe cannot run the heavy methods at 1920×1080 in reasonable time).
 //! `--luminaires a.ldt,b.ies` keeps only those files (names as in tests/data or ../shared/photometry)
 //! for the per-luminaire cases and the sweeps (the rooms always use their own files).
+//! `--band-pixels N` dispatches the GPU frames in bands of about N pixels, one submission each
+//! (default 65 536): on a GPU, `--band-pixels 4194304` against the default shows what the bands'
+//! submissions cost. Like `--luminaires`, it leaves docs/benchmarks.md alone.
 use crate::bench::run::{Options, run as run_bench};
 use std::path::PathBuf;
 
-const USAGE: &str = "usage: polylight bench [--quick] [--out DIR] [--sizes WxH,WxH...] [--frames N] [--luminaires FILE,FILE...]";
+const USAGE: &str = "usage: polylight bench [--quick] [--out DIR] [--sizes WxH,WxH...] [--frames N] [--luminaires FILE,FILE...] [--band-pixels N]";
 pub const DEFAULT_OUT: &str = "bench/results";
 
 pub fn run(args: &[String]) -> u8 {
@@ -19,6 +22,7 @@ pub fn run(args: &[String]) -> u8 {
     let mut sizes: Option<Vec<(u32, u32)>> = None;
     let mut frames: Option<u32> = None;
     let mut luminaires: Option<Vec<String>> = None;
+    let mut band_pixels: Option<u32> = None;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
@@ -69,6 +73,16 @@ pub fn run(args: &[String]) -> u8 {
                 luminaires = Some(v);
                 i += 1;
             }
+            "--band-pixels" => {
+                match args.get(i + 1).and_then(|v| v.parse::<u32>().ok()).filter(|n| (64..=1 << 26).contains(n)) {
+                    Some(n) => band_pixels = Some(n),
+                    None => {
+                        eprintln!("polylight bench: --band-pixels needs a whole number 64 to 67108864\n{USAGE}");
+                        return 2;
+                    }
+                }
+                i += 1;
+            }
             "-h" | "--help" => {
                 crate::cli::print_out(&format!("{USAGE}\n"));
                 return 0;
@@ -80,11 +94,11 @@ pub fn run(args: &[String]) -> u8 {
         }
         i += 1;
     }
-    let write_docs = !quick && out.is_none() && luminaires.is_none();
+    let write_docs = !quick && out.is_none() && luminaires.is_none() && band_pixels.is_none();
     let root = crate::bench::run::repo_root();
     let out = out.unwrap_or_else(|| root.join(DEFAULT_OUT));
     let command = std::iter::once("polylight bench".to_string()).chain(args.iter().cloned()).collect::<Vec<_>>().join(" ");
-    let o = Options { quick, out, write_docs, command, sizes, frames, luminaires };
+    let o = Options { quick, out, write_docs, command, sizes, frames, luminaires, band_pixels };
     match run_bench(&o, &mut |s: &str| eprintln!("{s}")) {
         Ok(rows) => {
             crate::cli::print_out(&format!("{} rows written to {}\n", rows.len(), o.out.display()));

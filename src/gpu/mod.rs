@@ -885,7 +885,8 @@ impl Renderer {
     /// Rows per band: bands of about BAND_PIXELS pixels (whole 8-row workgroups), one submission each
     /// (illum_main.wgsl).
     fn band_rows(&self) -> u32 {
-        (self.band_pixels / self.width.max(1)).max(8).div_ceil(8) * 8
+        // (never more rows than the frame has: `auto`'s work lists are sized by the band)
+        (self.band_pixels / self.width.max(1)).max(8).div_ceil(8).min(self.height.max(1).div_ceil(8)) * 8
     }
 
     /// The luminaires in groups of ≤ 32, one bit each in the work lists' masks (`auto`, `auto+ltc`).
