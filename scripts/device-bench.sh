@@ -13,7 +13,7 @@
 #           (BENCH ARGS default to none: the bench's own defaults, 1280×720 and 1920×1080). It
 #           writes $OUT/bench.tar.gz (the bench's output folder) and $OUT/bench.log.
 #           If device time is left, a second run with `--band-pixels 4194304` (each frame one
-#           submission instead of 14 / 32 bands) shows what the bands' submissions cost there.
+#           submission instead of 13 / 27 bands at 1280×720 / 1920×1080) shows what the bands' submissions cost there.
 #   here:   bash scripts/device-bench.sh unpack FILES_AT/bench.tar.gz bench/results-DEVICE
 #           then commit that folder; its benchmarks.md names the adapter, date, command and commit.
 # `run` works on any machine with a Vulkan adapter (tested here on lavapipe with OUT set and

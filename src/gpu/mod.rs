@@ -1410,7 +1410,7 @@ async fn map_read(device: &wgpu::Device, buf: &wgpu::Buffer) -> Result<Vec<u8>, 
 }
 
 /// Timestamp pairs of [`PassTimestamps`]: a frame's first 1023 illuminance passes are timed each on
-/// its own, the rest together in the last pair. `auto` at 1920×1080 has 5 passes in each of 32 bands.
+/// its own, the rest together in the last pair. `auto` at 1920×1080 has 5 passes in each of 27 bands.
 pub const PASS_TIMER_PAIRS: u32 = 1024;
 
 /// Timestamp queries of the illuminance passes ([`Renderer::set_pass_timer`] takes `set`): the query
