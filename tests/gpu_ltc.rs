@@ -4,7 +4,8 @@ use glam::DVec3;
 use polylight::gpu::{native, shaders};
 use polylight::shading::ggx;
 use polylight::shading::ltc::{self, LtcTable};
-use wgpu::util::DeviceExt;
+mod gpu_common;
+use gpu_common::run_compute;
 
 fn validate(name: &str, src: &str) {
     let module = naga::front::wgsl::parse_str(src).unwrap_or_else(|e| panic!("{name}: {}", e.emit_to_string(src)));
@@ -78,41 +79,8 @@ fn ltc_integral_matches_cpu() {
         shaders::LTC
     );
     validate("ltc.wgsl (test)", &src);
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("ltc test"), source: wgpu::ShaderSource::Wgsl(src.into()) });
-    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some("ltc test"),
-        layout: None,
-        module: &module,
-        entry_point: Some("main"),
-        compilation_options: Default::default(),
-        cache: None,
-    });
-    let tbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: None, contents: bytemuck::cast_slice(&table.gpu_words()), usage: wgpu::BufferUsages::STORAGE });
-    let qbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: None, contents: bytemuck::cast_slice(&words), usage: wgpu::BufferUsages::STORAGE });
-    let size = (q.len() * 16) as u64;
-    let rbuf = device.create_buffer(&wgpu::BufferDescriptor { label: None, size, usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC, mapped_at_creation: false });
-    let read = device.create_buffer(&wgpu::BufferDescriptor { label: None, size, usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false });
-    let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: None,
-        layout: &pipeline.get_bind_group_layout(0),
-        entries: &[
-            wgpu::BindGroupEntry { binding: 0, resource: tbuf.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 1, resource: qbuf.as_entire_binding() },
-            wgpu::BindGroupEntry { binding: 2, resource: rbuf.as_entire_binding() },
-        ],
-    });
-    let mut enc = device.create_command_encoder(&Default::default());
-    {
-        let mut pass = enc.begin_compute_pass(&Default::default());
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &bg, &[]);
-        pass.dispatch_workgroups((q.len() as u32).div_ceil(64), 1, 1);
-    }
-    enc.copy_buffer_to_buffer(&rbuf, 0, &read, 0, size);
-    queue.submit([enc.finish()]);
-    read.slice(..).map_async(wgpu::MapMode::Read, |r| r.expect("map"));
-    device.poll(wgpu::PollType::wait_indefinitely()).expect("poll");
-    let out: Vec<f32> = bytemuck::cast_slice(&read.slice(..).get_mapped_range().expect("mapped")).to_vec();
+    let out = run_compute(&device, &queue, "ltc test", &src, &[bytemuck::cast_slice(&table.gpu_words()), bytemuck::cast_slice(&words)], (q.len() * 16) as u64, q.len() as u32);
+    let out: Vec<f32> = bytemuck::cast_slice(&out).to_vec();
     let mut worst: f64 = 0.0;
     for (k, (cv, r, poly)) in q.iter().enumerate() {
         let c = table.lookup(*cv, *r);

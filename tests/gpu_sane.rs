@@ -1,8 +1,9 @@
 //! `sane` (shaders/types.wgsl), the test every method's value passes before the GPU sums it, on the
 //! headless adapter: the same answer as `x > 0 && x < 3e38` under IEEE rules (shading::sanitize) for
 //! NaNs, infinities, both zeros, subnormals, the bounds and a sweep over all bit patterns.
+mod gpu_common;
+use gpu_common::run_compute;
 use polylight::gpu::{native, shaders};
-use wgpu::util::DeviceExt;
 
 fn ieee(x: f32) -> bool {
     x > 0.0 && x < 3.0e38
@@ -29,38 +30,10 @@ fn sane_is_the_ieee_test_on_every_kind_of_value() {
          }}",
         shaders::TYPES
     );
-    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("sane test"), source: wgpu::ShaderSource::Wgsl(src.into()) });
-    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-        label: Some("sane test"),
-        layout: None,
-        module: &module,
-        entry_point: Some("main"),
-        compilation_options: Default::default(),
-        cache: None,
-    });
-    let size = (bits.len() * 4) as u64;
-    let xbuf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some("sane test inputs"), contents: bytemuck::cast_slice(&bits), usage: wgpu::BufferUsages::STORAGE });
-    let obuf = device.create_buffer(&wgpu::BufferDescriptor { label: Some("sane test outputs"), size, usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC, mapped_at_creation: false });
-    let read = device.create_buffer(&wgpu::BufferDescriptor { label: Some("sane test read-back"), size, usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false });
-    let bg = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: Some("sane test"),
-        layout: &pipeline.get_bind_group_layout(0),
-        entries: &[wgpu::BindGroupEntry { binding: 0, resource: xbuf.as_entire_binding() }, wgpu::BindGroupEntry { binding: 1, resource: obuf.as_entire_binding() }],
-    });
-    let mut enc = device.create_command_encoder(&Default::default());
-    {
-        let mut pass = enc.begin_compute_pass(&Default::default());
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &bg, &[]);
-        pass.dispatch_workgroups((bits.len() as u32).div_ceil(64), 1, 1);
-    }
-    enc.copy_buffer_to_buffer(&obuf, 0, &read, 0, size);
-    queue.submit([enc.finish()]);
-    read.slice(..).map_async(wgpu::MapMode::Read, |r| r.expect("map"));
-    device.poll(wgpu::PollType::wait_indefinitely()).expect("poll");
-    let out: Vec<u32> = bytemuck::cast_slice(&read.slice(..).get_mapped_range().expect("mapped")).to_vec();
+    let out = run_compute(&device, &queue, "sane test", &src, &[bytemuck::cast_slice(&bits)], (bits.len() * 4) as u64, bits.len() as u32);
+    let out: &[u32] = bytemuck::cast_slice(&out);
     let mut kept = 0;
-    for (b, o) in bits.iter().zip(&out) {
+    for (b, o) in bits.iter().zip(out) {
         let want = ieee(f32::from_bits(*b));
         assert_eq!(*o == 1, want, "sane({:e} = {b:#010x}) is {}, IEEE says {want}", f32::from_bits(*b), *o == 1);
         kept += want as usize;

@@ -62,3 +62,47 @@ pub fn cpu_illuminance(s: &Scene, m: polylight::shading::Method, p: DVec3, n: DV
     }
     s.luminaires.iter().map(|l| l.dimming * shading::illuminance(m, &l.luminaire, p, n)).sum()
 }
+
+/// Runs WGSL `src` (entry point `main`, workgroups of 64) once over `items` invocations: `inputs` bound
+/// as read-only storage buffers at bindings 0, 1, …, and an output storage buffer of `out_bytes`
+/// bytes at the next binding, whose contents it returns. For the tests of single WGSL functions
+/// (tests/gpu_ltc.rs, tests/gpu_sane.rs).
+pub fn run_compute(device: &wgpu::Device, queue: &wgpu::Queue, label: &str, src: &str, inputs: &[&[u8]], out_bytes: u64, items: u32) -> Vec<u8> {
+    use wgpu::util::DeviceExt;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some(label), source: wgpu::ShaderSource::Wgsl(src.into()) });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(label),
+        layout: None,
+        module: &module,
+        entry_point: Some("main"),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    let bufs: Vec<wgpu::Buffer> = inputs
+        .iter()
+        .map(|b| device.create_buffer_init(&wgpu::util::BufferInitDescriptor { label: Some(label), contents: b, usage: wgpu::BufferUsages::STORAGE }))
+        .collect();
+    let out = device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: out_bytes, usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC, mapped_at_creation: false });
+    let read = device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: out_bytes, usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST, mapped_at_creation: false });
+    let entries: Vec<wgpu::BindGroupEntry> = bufs
+        .iter()
+        .chain(std::iter::once(&out))
+        .enumerate()
+        .map(|(i, b)| wgpu::BindGroupEntry { binding: i as u32, resource: b.as_entire_binding() })
+        .collect();
+    let bg = device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some(label), layout: &pipeline.get_bind_group_layout(0), entries: &entries });
+    let mut enc = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = enc.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bg, &[]);
+        pass.dispatch_workgroups(items.div_ceil(64), 1, 1);
+    }
+    enc.copy_buffer_to_buffer(&out, 0, &read, 0, out_bytes);
+    queue.submit([enc.finish()]);
+    read.slice(..).map_async(wgpu::MapMode::Read, |r| r.expect("map"));
+    device.poll(wgpu::PollType::wait_indefinitely()).expect("poll");
+    let data = read.slice(..).get_mapped_range().expect("mapped").to_vec();
+    read.unmap();
+    data
+}
