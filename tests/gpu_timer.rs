@@ -27,10 +27,7 @@ fn timed_frame(r: &mut Renderer, ts: &PassTimestamps, m: Method) -> (u32, Option
     r.device().poll(wgpu::PollType::wait_indefinitely()).unwrap();
     let wall = t0.elapsed().as_secs_f64() * 1e3;
     let passes = r.timed_passes();
-    ts.submit_readback(r.device(), r.queue(), passes);
-    ts.read.slice(..).map_async(wgpu::MapMode::Read, |_| {});
-    r.device().poll(wgpu::PollType::wait_indefinitely()).unwrap();
-    (passes, ts.mapped_ms(r.queue(), passes), wall)
+    (passes, ts.read_ms(r.device(), r.queue(), passes).unwrap(), wall)
 }
 
 fn office() -> Scene {
@@ -66,6 +63,7 @@ fn every_illuminance_pass_is_timed_and_the_sum_is_within_the_frame() {
     timed_frame(&mut r, &ts, Method::Point);
     r.accumulate(1).unwrap();
     assert_eq!(r.timed_passes(), 0);
+    assert_eq!(ts.read_ms(r.device(), r.queue(), 0).unwrap(), None);
     assert_eq!(ts.mapped_ms(r.queue(), 0), None);
     // without a pass timer nothing is timed
     r.set_pass_timer(None);

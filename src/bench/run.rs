@@ -359,10 +359,7 @@ fn timed_frame(r: &mut Renderer, qs: Option<&Timer>) -> Result<f64, String> {
     let dev = r.device().clone();
     if let Some(q) = qs {
         let passes = r.timed_passes();
-        q.submit_readback(&dev, r.queue(), passes);
-        q.read.slice(..).map_async(wgpu::MapMode::Read, |_| {});
-        dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
-        q.mapped_ms(r.queue(), passes).ok_or_else(|| format!("bench: the timestamp queries of {passes} illuminance passes gave no reading"))
+        q.read_ms(&dev, r.queue(), passes)?.ok_or_else(|| format!("bench: the timestamp queries of {passes} illuminance passes gave no reading"))
     } else {
         dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
         Ok(t0.elapsed().as_secs_f64() * 1e3)

@@ -1479,6 +1479,20 @@ impl PassTimestamps {
         let ticks = ticks.filter(|&t| t > 0)?;
         Some(ticks as f64 * queue.get_timestamp_period() as f64 * 1e-6)
     }
+
+    /// Native, blocking: resolves, maps and reads the `passes` timed passes' queries at once
+    /// ([`PassTimestamps::submit_readback`], then [`PassTimestamps::mapped_ms`]); `Ok(None)` for 0
+    /// passes (nothing mapped) or a reading `mapped_ms` refuses. `polylight bench` and the tests.
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn read_ms(&self, device: &wgpu::Device, queue: &wgpu::Queue, passes: u32) -> Result<Option<f64>, String> {
+        if Self::pairs(passes) == 0 {
+            return Ok(None);
+        }
+        self.submit_readback(device, queue, passes);
+        self.read.slice(..).map_async(wgpu::MapMode::Read, |_| {});
+        device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
+        Ok(self.mapped_ms(queue, passes))
+    }
 }
 
 /// Native device creation (headless; Mesa lavapipe in the tests).
