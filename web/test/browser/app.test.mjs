@@ -306,11 +306,8 @@ test('the difference view of reference against itself is black, of point against
   await context.close();
 });
 
-test('the lux readout at a pixel agrees with `polylight shade` within 1 %', async () => {
-  const { page, context, errors } = await openApp(env);
-  await settle(page);
-  const scene = JSON.parse(await page.evaluate(() => window.polylight.app().sceneJson()));
-  // floor and wall points in the part of the canvas the panel does not cover
+/** Floor and wall points of the scene's room seen in the part of the canvas the panel does not cover. */
+async function floorAndWallPoints(page, scene) {
   const [sx, sy] = scene.room.size;
   const candidates = [[sx * 0.5, sy * 0.15, 0], [sx * 0.8, sy * 0.3, 0], [sx * 0.35, sy * 0.5, 0], [0, sy * 0.5, 1.2], [sx * 0.3, sy, 1.5], [sx * 0.2, sy * 0.8, 0]];
   const panelLeft = await page.evaluate(() => document.getElementById('panel').getBoundingClientRect().left);
@@ -319,6 +316,14 @@ test('the lux readout at a pixel agrees with `polylight shade` within 1 %', asyn
     const css = await seen(page, w).catch(() => null);
     if (css && css[0] > 5 && css[0] < panelLeft - 5 && css[1] > 5 && css[1] < 295) points.push(w);
   }
+  return points;
+}
+
+test('the lux readout at a pixel agrees with `polylight shade` within 1 %', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  const scene = JSON.parse(await page.evaluate(() => window.polylight.app().sceneJson()));
+  const points = await floorAndWallPoints(page, scene);
   assert.ok(points.length >= 2, `only ${points.length} sample points in view`);
   for (const w of points.slice(0, 3)) {
     const dev = await page.evaluate((w) => window.polylight.app().project(w[0], w[1], w[2]), w);
@@ -348,14 +353,7 @@ test('every #method compiles in the browser and its GPU lux agrees with `polylig
   const { page, context, errors } = await openApp(env);
   await settle(page);
   const scene = JSON.parse(await page.evaluate(() => window.polylight.app().sceneJson()));
-  const [sx, sy] = scene.room.size;
-  const panelLeft = await page.evaluate(() => document.getElementById('panel').getBoundingClientRect().left);
-  const points = [];
-  for (const w of [[sx * 0.5, sy * 0.15, 0], [sx * 0.8, sy * 0.3, 0], [sx * 0.35, sy * 0.5, 0], [0, sy * 0.5, 1.2]]) {
-    const css = await seen(page, w).catch(() => null);
-    if (css && css[0] > 5 && css[0] < panelLeft - 5 && css[1] > 5 && css[1] < 295) points.push(w);
-    if (points.length === 2) break;
-  }
+  const points = (await floorAndWallPoints(page, scene)).slice(0, 2);
   assert.equal(points.length, 2, 'two sample points in view');
   const methods = await page.locator('#method option').evaluateAll((o) => o.map((x) => x.value));
   const diffuse = methods.filter((m) => !m.includes('ltc') && m !== 'specular-reference');
