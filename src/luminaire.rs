@@ -289,3 +289,46 @@ fn polygon_diameter(poly: &[DVec3]) -> f64 {
     }
     d
 }
+
+/// The pose of an aimed luminaire (docs/conventions.md, "Aiming"): `rotation_deg` turns C0 about the
+/// vertical from +X, counter-clockwise seen from above; `tilt_deg` then turns the nadir from straight
+/// down towards C0 about the C90 axis, which stays horizontal. With h = (cos r, sin r, 0):
+///
+///     nadir = sin t · h − cos t · Z,   c0 = cos t · h + sin t · Z,   c90 = c0 × nadir = Z × h.
+///
+/// Returns (nadir, c0), both unit and orthogonal; an error names the angle that is not finite.
+pub fn aimed_pose(rotation_deg: f64, tilt_deg: f64) -> Result<(DVec3, DVec3), String> {
+    if !rotation_deg.is_finite() {
+        return Err(format!("rotation {rotation_deg}° is not a finite number"));
+    }
+    if !tilt_deg.is_finite() {
+        return Err(format!("tilt {tilt_deg}° is not a finite number"));
+    }
+    let (sr, cr) = rotation_deg.to_radians().sin_cos();
+    let (st, ct) = tilt_deg.to_radians().sin_cos();
+    let h = DVec3::new(cr, sr, 0.0);
+    Ok((h * st - DVec3::Z * ct, h * ct + DVec3::Z * st))
+}
+
+/// The inverse of [`aimed_pose`]: (rotation, tilt) in degrees, rotation in (−180, 180], tilt in
+/// (−180, 180]. A pose [`aimed_pose`] cannot make (C90 not horizontal: rolled about the beam, which
+/// only a scene file can give) answers the aim of its nearest such pose: the rotation of its C90 axis
+/// laid horizontal, the tilt of its nadir in the vertical plane across that axis; where C90 is
+/// vertical, the nadir's own azimuth and a tilt of 90°. `nadir` and `c0` need not be unit.
+pub fn aim_of(nadir: DVec3, c0: DVec3) -> (f64, f64) {
+    let n = nadir.normalize_or(DVec3::NEG_Z);
+    let c0o = c0 - n * c0.dot(n);
+    let y = c0o.cross(n);
+    let yh = DVec3::new(y.x, y.y, 0.0);
+    let h = if yh.length() > 1e-9 * y.length().max(f64::MIN_POSITIVE) {
+        // C90 = Z × h, so h = C90 × Z
+        yh.cross(DVec3::Z).normalize()
+    } else {
+        DVec3::new(n.x, n.y, 0.0).normalize_or(DVec3::X)
+    };
+    let r = h.y.atan2(h.x).to_degrees();
+    let t = n.dot(h).atan2(-n.z).to_degrees();
+    // −180 → 180, so that both ranges are half-open the same way
+    let wrap = |a: f64| if a <= -180.0 { a + 360.0 } else { a };
+    (wrap(r), wrap(t))
+}

@@ -367,22 +367,28 @@ impl App {
             let n = vec3(&l["nadir"]).unwrap_or(DVec3::NEG_Z).normalize_or(DVec3::NEG_Z);
             let base = if n.cross(DVec3::X).length() > 1e-3 { DVec3::X } else { DVec3::Y };
             let b = (base - n * base.dot(n)).normalize();
-            let c0 = b * a.cos() + b.cross(n) * a.sin();
-            let old = vec3(&l["c0"]).unwrap_or(b);
-            let old = (old - n * old.dot(n)).normalize_or(b);
-            l["c0"] = json!([c0.x, c0.y, c0.z]);
-            if let (Some(pos), Some(poly)) = (vec3(&l["position"]), l.get_mut("polygon").and_then(|p| p.as_array_mut())) {
-                // rotation about n taking `old` to `c0`: in the basis (old, old × n, n)
-                let (u, w) = (old, old.cross(n));
-                let (cu, cw) = (c0.dot(u), c0.dot(w));
-                for p in poly.iter_mut() {
-                    let d = vec3(p).unwrap_or(pos) - pos;
-                    let (du, dw, dn) = (d.dot(u), d.dot(w), d.dot(n));
-                    let q = pos + u * (du * cu - dw * cw) + w * (du * cw + dw * cu) + n * dn;
-                    *p = json!([q.x, q.y, q.z]);
-                }
-            }
+            repose(l, n, b * a.cos() + b.cross(n) * a.sin());
         })
+    }
+
+    /// Aims luminaire `i` (docs/conventions.md, "Aiming"): C0 turned `rotation_deg` about the vertical
+    /// from +X (counter-clockwise seen from above), then the nadir tilted `tilt_deg` from straight down
+    /// towards C0 about the C90 axis (`luminaire::aimed_pose`). The luminous centre stays; an explicit
+    /// polygon turns with the luminaire. `aimLuminaire(i, r, 0)` is `rotateLuminaire(i, r)` for a
+    /// downward luminaire.
+    #[wasm_bindgen(js_name = aimLuminaire)]
+    pub fn aim_luminaire(&mut self, i: usize, rotation_deg: f64, tilt_deg: f64) -> Result<(), JsError> {
+        let (nadir, c0) = crate::luminaire::aimed_pose(rotation_deg, tilt_deg).map_err(|e| js_err(format!("luminaires[{i}]: {e}")))?;
+        self.edit_luminaire(i, |l| repose(l, nadir, c0))
+    }
+
+    /// Luminaire `i`'s aim as [rotation°, tilt°] (`luminaire::aim_of`, the inverse of `aimLuminaire`).
+    #[wasm_bindgen(js_name = luminaireAim)]
+    pub fn luminaire_aim(&self, i: usize) -> Result<Vec<f64>, JsError> {
+        let n = self.scene.luminaires.len();
+        let l = self.scene.luminaires.get(i).ok_or_else(|| js_err(format!("luminaires[{i}]: no such luminaire (there are {n})")))?;
+        let (r, t) = crate::luminaire::aim_of(l.luminaire.nadir, l.luminaire.c0);
+        Ok(vec![r, t])
     }
 
     /// Removes luminaire `i`.
@@ -972,6 +978,26 @@ impl App {
 
 fn same_camera(a: &Camera, b: &Camera) -> bool {
     a.position == b.position && a.target == b.target && a.up == b.up && a.fov_y_deg == b.fov_y_deg
+}
+
+/// Gives the scene luminaire `l` (JSON) the pose (`nadir`, `c0`), both unit and orthogonal; an
+/// explicit polygon turns with it, rigidly about the luminous centre: the rotation taking the old frame
+/// (c0, c0 × nadir, nadir; docs/conventions.md) to the new one.
+fn repose(l: &mut Value, nadir: DVec3, c0: DVec3) {
+    let frame = |n: DVec3, c: DVec3| [c, c.cross(n), n];
+    let n_old = vec3(&l["nadir"]).unwrap_or(DVec3::NEG_Z).normalize_or(DVec3::NEG_Z);
+    let c_old = vec3(&l["c0"]).unwrap_or(DVec3::X);
+    let c_old = (c_old - n_old * c_old.dot(n_old)).try_normalize().unwrap_or_else(|| n_old.any_orthonormal_vector());
+    let (old, new) = (frame(n_old, c_old), frame(nadir, c0));
+    l["nadir"] = json!([nadir.x, nadir.y, nadir.z]);
+    l["c0"] = json!([c0.x, c0.y, c0.z]);
+    if let (Some(pos), Some(poly)) = (vec3(&l["position"]), l.get_mut("polygon").and_then(|p| p.as_array_mut())) {
+        for p in poly.iter_mut() {
+            let d = vec3(p).unwrap_or(pos) - pos;
+            let q = pos + new[0] * d.dot(old[0]) + new[1] * d.dot(old[1]) + new[2] * d.dot(old[2]);
+            *p = json!([q.x, q.y, q.z]);
+        }
+    }
 }
 
 fn vec3(v: &Value) -> Option<DVec3> {

@@ -143,3 +143,48 @@ fn directions_of_any_scale_are_directions() {
         assert_eq!(shading::illuminance(m, &a, p, DVec3::new(0.0, 0.0, 1e300)), e, "{}", m.label());
     }
 }
+
+/// docs/conventions.md "Aiming": the two angles and the pose they make, both ways.
+#[test]
+fn aimed_pose_and_its_inverse() {
+    use polylight::luminaire::{aim_of, aimed_pose};
+    let near = |a: DVec3, b: DVec3| (a - b).length() < 1e-12;
+    // untilted: rotateLuminaire's pose for a downward luminaire
+    let (n, c0) = aimed_pose(90.0, 0.0).unwrap();
+    assert!(near(n, DVec3::NEG_Z) && near(c0, DVec3::Y), "{n} {c0}");
+    // tilted 30° towards C0 = +X: the nadir leans to +X, C90 stays +Y
+    let (n, c0) = aimed_pose(0.0, 30.0).unwrap();
+    let (s, c) = (30f64.to_radians().sin(), 30f64.to_radians().cos());
+    assert!(near(n, DVec3::new(s, 0.0, -c)) && near(c0, DVec3::new(c, 0.0, s)), "{n} {c0}");
+    let l = Luminaire::new(lam(), DVec3::new(1.0, 2.0, 2.5), n, c0, None, 16).unwrap();
+    assert!((l.c90 - DVec3::Y).length() < 1e-12, "C90 is the tilt axis: {}", l.c90);
+    // the intensity of γ = 0 now leaves along the tilted nadir, γ = 90° at C0 points up-and-along
+    assert!(near(l.to_local(n), DVec3::NEG_Z));
+    // straight up and aimed horizontally
+    let (n, c0) = aimed_pose(180.0, 180.0).unwrap();
+    assert!(near(n, DVec3::Z) && near(c0, DVec3::X), "{n} {c0}");
+    let (n, _) = aimed_pose(-90.0, 90.0).unwrap();
+    assert!(near(n, DVec3::NEG_Y), "{n}");
+    // the inverse over a grid of angles, each pose unit and orthogonal
+    for r in (-175..=180).step_by(25) {
+        for t in (-175..=180).step_by(25) {
+            let (r, t) = (r as f64, t as f64);
+            let (n, c0) = aimed_pose(r, t).unwrap();
+            assert!((n.length() - 1.0).abs() < 1e-12 && (c0.length() - 1.0).abs() < 1e-12 && n.dot(c0).abs() < 1e-12);
+            assert!(c0.cross(n).z.abs() < 1e-12, "C90 horizontal");
+            let (r2, t2) = aim_of(n * 3.0, c0 * 0.5);
+            // at t = 0 and 180 the pose fixes r; elsewhere too (C90 = Z × h gives h for any t)
+            assert!((r2 - r).abs() < 1e-9 && (t2 - t).abs() < 1e-9, "({r}, {t}) → ({r2}, {t2})");
+        }
+    }
+    // a rolled pose (C90 not horizontal) answers its nearest aim; C90 vertical: the nadir's azimuth, 90°
+    let (r, t) = aim_of(DVec3::new(0.0, 0.0, -1.0), DVec3::new(1.0, 1.0, 0.0));
+    assert!((r - 45.0).abs() < 1e-9 && t.abs() < 1e-9, "({r}, {t})");
+    let (r, t) = aim_of(DVec3::NEG_Y, DVec3::Z);
+    assert!((r + 90.0).abs() < 1e-9 && (t - 90.0).abs() < 1e-9, "({r}, {t})");
+    let (r, t) = aim_of(DVec3::new(1.0, 0.0, -1.0), DVec3::new(0.3, 1.0, 0.3));
+    assert!(r.is_finite() && t.is_finite() && (t - 45.0).abs() < 20.0, "({r}, {t})");
+    // bad angles: one error naming the angle
+    assert!(aimed_pose(f64::NAN, 0.0).unwrap_err().starts_with("rotation NaN"));
+    assert!(aimed_pose(0.0, f64::INFINITY).unwrap_err().starts_with("tilt inf"));
+}

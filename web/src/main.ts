@@ -388,9 +388,10 @@ function syncSelection(): void {
   $('selected-name').textContent = l ? `selected: #${selectedLum} ${l.photometry}` : 'no luminaire selected';
   if (l) {
     $<HTMLInputElement>('height').value = l.position[2].toFixed(3);
-    // C0's angle from +X, counter-clockwise seen from above (docs/conventions.md)
-    const deg = (Math.atan2(l.c0[1], l.c0[0]) * 180) / Math.PI;
-    $<HTMLInputElement>('rotation').value = String(Math.round(deg * 1000) / 1000);
+    // rotation of C0 from +X (counter-clockwise seen from above) and tilt towards C0 (docs/conventions.md, Aiming)
+    const [rot, tilt] = app!.luminaireAim(selectedLum);
+    $<HTMLInputElement>('rotation').value = String(Math.round((rot ?? 0) * 1000) / 1000);
+    $<HTMLInputElement>('tilt').value = String(Math.round((tilt ?? 0) * 1000) / 1000);
     const below = scene().room.size[2] - l.position[2];
     $<HTMLSelectElement>('mounting').value = Math.abs(below - MOUNT_OFFSET.suspended) < 1e-6 ? 'suspended' : 'recessed';
   }
@@ -484,16 +485,20 @@ function wireControls(): void {
     app!.setExposureStops(Number((e.target as HTMLInputElement).value));
     dirty = true;
   });
-  $<HTMLInputElement>('rotation').addEventListener('change', (e) => {
+  // rotation and tilt together aim the selected luminaire (docs/conventions.md, Aiming)
+  const aim = (): void => {
     if (selectedLum < 0) return;
     try {
-      app!.rotateLuminaire(selectedLum, numField('rotation', 'rotation'));
+      app!.aimLuminaire(selectedLum, numField('rotation', 'rotation'), numField('tilt', 'tilt'));
+      clearAlert();
       changed();
     } catch (err) {
       showAlert(errText(err));
       syncSelection();
     }
-  });
+  };
+  $<HTMLInputElement>('rotation').addEventListener('change', aim);
+  $<HTMLInputElement>('tilt').addEventListener('change', aim);
   $<HTMLInputElement>('height').addEventListener('change', (e) => {
     if (selectedLum < 0) return;
     const s = scene();

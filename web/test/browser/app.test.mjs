@@ -2,32 +2,13 @@
 // `npm test` builds the app (web/build.sh) first; the harness serves it with web/serve.sh.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, readData, polylightBin, ROOT, box, toCss, seen } from './harness.mjs';
-import { execFileSync } from 'node:child_process';
-import { join, basename } from 'node:path';
+import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, readData, box, toCss, seen, shadeSum } from './harness.mjs';
+import { basename } from 'node:path';
 
 let env;
 before(async () => { env = await start(); });
 after(async () => { await env?.close(); });
 
-/**
- * Σ over the scene's luminaires of dimming × `polylight shade` at (point, normal) by `method`
- * (photometry paths of the scene are relative to public/scenes; library names are in public/luminaires).
- */
-function shadeSum(scene, point, normal, method) {
-  const lines = scene.luminaires.map((l) => JSON.stringify({
-    photometry: join(ROOT, 'public', 'luminaires', basename(l.photometry)),
-    luminaire: { position: l.position, nadir: l.nadir, c0: l.c0, ...(l.polygon ? { polygon: l.polygon } : {}) },
-    point, normal, methods: [method],
-  }));
-  const out = execFileSync(polylightBin(), ['shade'], { input: lines.join('\n') + '\n' }).toString().trim().split('\n');
-  assert.equal(out.length, lines.length);
-  return out.reduce((s, line, i) => {
-    const r = JSON.parse(line);
-    assert.ok(r.illuminance_lx, `polylight shade: ${line}`);
-    return s + (scene.luminaires[i].dimming ?? 1) * r.illuminance_lx[method];
-  }, 0);
-}
 
 
 

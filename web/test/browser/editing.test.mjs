@@ -4,7 +4,7 @@
 // scene JSON exported by the wasm, the pixels, or the downloaded file.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, polylightBin, ROOT, box, toCss, seen } from './harness.mjs';
+import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, polylightBin, ROOT, box, toCss, seen, shadeSum } from './harness.mjs';
 import { execFileSync } from 'node:child_process';
 import { readFileSync, mkdtempSync } from 'node:fs';
 import { join, basename } from 'node:path';
@@ -130,6 +130,67 @@ test('dragging a luminaire moves it and its light', async () => {
   assert.deepEqual(s1.camera, s0.camera);
   const after = await canvasPixels(page);
   assert.ok(box(after, to) > box(before, to) + 5, `new place ${box(before, to).toFixed(1)} → ${box(after, to).toFixed(1)}`);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+/** The GPU's lux at world point w (App.project, App.pixelInfo), with the surface point and normal it shaded. */
+async function luxAt(page, w) {
+  const dev = await page.evaluate((w) => window.polylight.app().project(w[0], w[1], w[2]), w);
+  assert.ok(dev, `world point ${w} is not in view`);
+  return JSON.parse(await page.evaluate(([x, y]) => window.polylight.app().pixelInfo(x, y), dev));
+}
+
+test('tilt aims the selected luminaire towards its C0: the scene, the light on the floor and polylight shade agree', async () => {
+  const { page, context, errors } = await openApp(env);
+  await planView(page);
+  const s0 = await sceneOf(page);
+  const l0 = s0.luminaires[0];
+  assert.deepEqual([l0.nadir, l0.c0], [[0, 0, -1], [1, 0, 0]], 'the office\'s first luminaire points down with C0 = +X');
+  await selectInPlan(page, 0);
+  assert.equal(await page.inputValue('#tilt'), '0');
+  // floor points 2 m to the +X (C0) and 1 m to the −X side of it, off the desk
+  const [x, y] = l0.position;
+  const ahead = [x + 2, y - 0.9, 0];
+  const behind = [x - 1, y - 0.9, 0];
+  const e0 = [await luxAt(page, ahead), await luxAt(page, behind)];
+  await setInput(page, 'tilt', 40);
+  await settle(page);
+  const s1 = await sceneOf(page);
+  const [st, ct] = [Math.sin((40 * Math.PI) / 180), Math.cos((40 * Math.PI) / 180)];
+  const l1 = s1.luminaires[0];
+  assert.ok([st, 0, -ct].every((v, k) => near(l1.nadir[k], v, 1e-12)), `nadir ${l1.nadir}`);
+  assert.ok([ct, 0, st].every((v, k) => near(l1.c0[k], v, 1e-12)), `c0 ${l1.c0}`);
+  assert.deepEqual(l1.position, l0.position, 'the luminous centre moved');
+  for (let i = 1; i < s0.luminaires.length; i++) assert.deepEqual(s1.luminaires[i], s0.luminaires[i]);
+  const e1 = [await luxAt(page, ahead), await luxAt(page, behind)];
+  console.log(`tilt 40°: floor ahead ${e0[0].lux.toFixed(1)} → ${e1[0].lux.toFixed(1)} lx, behind ${e0[1].lux.toFixed(1)} → ${e1[1].lux.toFixed(1)} lx`);
+  // its own share (polylight shade with it alone): more where it is aimed, less behind
+  const own = (l, info) => shadeSum({ luminaires: [l] }, info.point, info.normal, s1.method);
+  const share = [0, 1].map((k) => [own(l0, e0[k]), own(l1, e1[k])]);
+  console.log(`its own share: ahead ${share[0].map((v) => v.toFixed(1)).join(' → ')} lx, behind ${share[1].map((v) => v.toFixed(1)).join(' → ')} lx`);
+  assert.ok(share[0][1] > share[0][0] * 1.2 && share[1][1] < share[1][0] * 0.8, 'not aimed towards C0');
+  assert.ok(e1[0].lux > e0[0].lux && e1[1].lux < e0[1].lux, 'the picture did not follow');
+  for (const info of e1) {
+    const cpu = shadeSum(s1, info.point, info.normal, s1.method);
+    assert.ok(Math.abs(info.lux - cpu) / cpu < 0.01, `GPU ${info.lux} vs polylight shade ${cpu} at ${info.point}`);
+  }
+  // rotation keeps the tilt: turned to C0 = +Y, the nadir leans towards +Y
+  await setInput(page, 'rotation', 90);
+  await settle(page);
+  const l2 = (await sceneOf(page)).luminaires[0];
+  assert.ok([0, st, -ct].every((v, k) => near(l2.nadir[k], v, 1e-12)), `nadir ${l2.nadir}`);
+  // the fields show the selected luminaire's aim after selecting another and this one again
+  await selectInPlan(page, 2);
+  assert.equal(await page.inputValue('#tilt'), '0');
+  await selectInPlan(page, 0);
+  assert.equal(await page.inputValue('#tilt'), '40');
+  assert.equal(await page.inputValue('#rotation'), '90');
+  // a bad angle: one error naming it, nothing changes
+  const before = await page.evaluate(() => window.polylight.app().sceneJson());
+  const msg = await page.evaluate(() => { try { window.polylight.app().aimLuminaire(0, 0, NaN); return null; } catch (e) { return String(e.message ?? e); } });
+  assert.match(msg ?? '', /^luminaires\[0\]: tilt NaN° is not a finite number/);
+  assert.equal(await page.evaluate(() => window.polylight.app().sceneJson()), before);
   assert.deepEqual(errors, []);
   await context.close();
 });

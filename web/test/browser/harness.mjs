@@ -7,7 +7,7 @@ import { spawn, execFileSync } from 'node:child_process';
 import { createServer } from 'node:net';
 import { existsSync, readFileSync } from 'node:fs';
 import { inflateSync } from 'node:zlib';
-import { join, dirname } from 'node:path';
+import { join, dirname, basename } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import assert from 'node:assert/strict';
 
@@ -224,4 +224,23 @@ export async function seen(page, w) {
   const p = await page.evaluate((w) => window.polylight.app().project(w[0], w[1], w[2]), w);
   assert.ok(p, `world point ${w} is not in view`);
   return toCss(page, [p[0], p[1]]);
+}
+
+/**
+ * Σ over the scene's luminaires of dimming × `polylight shade` at (point, normal) by `method`
+ * (photometry paths of the scene are relative to public/scenes; library names are in public/luminaires).
+ */
+export function shadeSum(scene, point, normal, method) {
+  const lines = scene.luminaires.map((l) => JSON.stringify({
+    photometry: join(ROOT, 'public', 'luminaires', basename(l.photometry)),
+    luminaire: { position: l.position, nadir: l.nadir, c0: l.c0, ...(l.polygon ? { polygon: l.polygon } : {}) },
+    point, normal, methods: [method],
+  }));
+  const out = execFileSync(polylightBin(), ['shade'], { input: lines.join('\n') + '\n' }).toString().trim().split('\n');
+  assert.equal(out.length, lines.length);
+  return out.reduce((s, line, i) => {
+    const r = JSON.parse(line);
+    assert.ok(r.illuminance_lx, `polylight shade: ${line}`);
+    return s + (scene.luminaires[i].dimming ?? 1) * r.illuminance_lx[method];
+  }, 0);
 }
