@@ -59,6 +59,14 @@ pub fn polar_samples_of(name: &str, bytes: &[u8], n: usize) -> Result<Vec<f64>, 
     Ok(polar_samples(&p, n))
 }
 
+/// The pose of a luminaire aimed by `rotation_deg` and `tilt_deg` (docs/conventions.md, "Aiming";
+/// `luminaire::aimed_pose`) as [nadir x, y, z, c0 x, y, z]: the `<polylight-viewer>`'s `rotation` and `tilt`.
+#[wasm_bindgen(js_name = aimedPose)]
+pub fn aimed_pose(rotation_deg: f64, tilt_deg: f64) -> Result<Vec<f64>, JsError> {
+    let (n, c0) = crate::luminaire::aimed_pose(rotation_deg, tilt_deg).map_err(js_err)?;
+    Ok(vec![n.x, n.y, n.z, c0.x, c0.y, c0.z])
+}
+
 /// The false-colour map's stops (sRGB display values, `gpu::colormap::STOPS`), for the page's legend.
 #[wasm_bindgen(js_name = colormapStops)]
 pub fn colormap_stops() -> Vec<f32> {

@@ -32,6 +32,10 @@ export declare class PolylightViewer extends HTMLElement {
   room: string;
   /** Height of the luminous plane above the floor, metres; null: recessed in the ceiling. */
   mountingHeight: number | null;
+  /** Degrees: C0 of every luminaire turned about the vertical from +X (counter-clockwise seen from above); null: 0. */
+  rotation: number | null;
+  /** Degrees: every luminaire's nadir tilted from straight down towards its C0 (aim a spot or a floodlight); null: 0. */
+  tilt: number | null;
   /** "S" or "SX SY" metres between luminaires; "" fills the room evenly. */
   spacing: string;
   /** Luminaires along Y (1–20); null: the room's default. */

@@ -132,6 +132,19 @@ export function mountingZ(height: number | null, size: Vec3): number {
   return height;
 }
 
+/**
+ * `rotation` / `tilt`: an angle in degrees ("30", "30deg") or radians ("0.5rad"); absent → 0. The
+ * luminaires' aim (docs/conventions.md, "Aiming"): C0 turned about the vertical from +X, then the
+ * nadir tilted from straight down towards C0.
+ */
+export function parseAngleAttr(name: string, v: string | null): number {
+  if (v === null || v.trim() === '') return 0;
+  const m = /^(-?[\d.]+(?:e-?\d+)?)(deg|rad)?$/.exec(v.trim());
+  const a = m ? Number(m[1]) : NaN;
+  if (!Number.isFinite(a)) throw new Error(`${name}="${v}": not an angle (like 30 or 30deg)`);
+  return m?.[2] === 'rad' ? (a * 180) / Math.PI : a;
+}
+
 export interface OrbitSpec { yawDeg: number | null; pitchDeg: number | null; distance: number | null }
 
 /** One angle token: "30deg", "30", "0.5rad", "auto". */

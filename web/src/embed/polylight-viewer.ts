@@ -5,10 +5,10 @@
 import { orbitDrag, orbitZoom, polarPath, formatLux, isGlossyMethod, type Orbit } from '../logic.ts';
 import {
   App, loadWasm, hasWebGpu, sharedDevice, fetchBytes, register, unregister, wake, setWasmUrl, loseSharedDevice, ltcUrl,
-  polarSamplesOf, photometryInfo, colormapStops, softwareAdapter, type Drawable,
+  polarSamplesOf, photometryInfo, colormapStops, aimedPose, softwareAdapter, type Drawable,
 } from './runtime.ts';
 import {
-  ROOMS, isPreset, roomFromScene, parseNumberAttr, parseCountAttr, parseSpacing, layout, mountingZ, parseOrbit,
+  ROOMS, isPreset, roomFromScene, parseNumberAttr, parseCountAttr, parseAngleAttr, parseSpacing, layout, mountingZ, parseOrbit,
   resolveOrbit, cameraFor, autoExposure, parseView, parseInteraction, parseLoading, formatOrbit, maxInside, type Room, type Vec3,
 } from './logic.ts';
 import { CSS } from './style.ts';
@@ -29,7 +29,7 @@ export interface PolylightChangeDetail { source: 'attribute' | 'interaction'; ca
 
 const ATTRS = [
   'src', 'room', 'mounting-height', 'spacing', 'rows', 'cols', 'view', 'method', 'camera-orbit', 'poster',
-  'loading', 'interaction',
+  'loading', 'interaction', 'rotation', 'tilt',
 ] as const;
 
 let sheet: CSSStyleSheet | null = null;
@@ -163,6 +163,10 @@ export class PolylightViewer extends HTMLElement implements Drawable {
   set room(v: string) { this.setAttribute('room', v); }
   get mountingHeight(): number | null { return numOrNull(this.getAttribute('mounting-height')); }
   set mountingHeight(v: number | null) { this.setOrRemove('mounting-height', v); }
+  get rotation(): number | null { return angleOrNull(this.getAttribute('rotation')); }
+  set rotation(v: number | null) { this.setOrRemove('rotation', v); }
+  get tilt(): number | null { return angleOrNull(this.getAttribute('tilt')); }
+  set tilt(v: number | null) { this.setOrRemove('tilt', v); }
   get spacing(): string { return this.getAttribute('spacing') ?? ''; }
   set spacing(v: string) { this.setOrRemove('spacing', v); }
   get rows(): number | null { return numOrNull(this.getAttribute('rows')); }
@@ -407,7 +411,11 @@ export class PolylightViewer extends HTMLElement implements Drawable {
       this.orbitAttr = this.getAttribute('camera-orbit');
       this.roomDef = room;
       const method = this.resolveMethod(app, this.getAttribute('method'));
-      const lums: SceneLum[] = pos.map((p) => ({ photometry: name, position: p, nadir: [0, 0, -1], c0: [1, 0, 0] }));
+      // every luminaire of the array aimed alike (docs/conventions.md, "Aiming")
+      const pose = aimedPose(parseAngleAttr('rotation', this.getAttribute('rotation')), parseAngleAttr('tilt', this.getAttribute('tilt')));
+      const nadir: Vec3 = [pose[0] ?? 0, pose[1] ?? 0, pose[2] ?? -1];
+      const c0: Vec3 = [pose[3] ?? 1, pose[4] ?? 0, pose[5] ?? 0];
+      const lums: SceneLum[] = pos.map((p) => ({ photometry: name, position: p, nadir, c0 }));
       scene = {
         room: { size: room.size, reflectance: room.reflectance },
         boxes: room.boxes,
@@ -733,3 +741,13 @@ function numOrNull(v: string | null): number | null {
 if (!customElements.get('polylight-viewer')) customElements.define('polylight-viewer', PolylightViewer);
 // (the package's types, with the HTMLElementTagNameMap entry, are web/embed/polylight-viewer.d.ts,
 // checked against this class by web/test/unit/embed-types.check.ts)
+
+/** An angle attribute in degrees (`parseAngleAttr`), or null where it is absent or not an angle. */
+function angleOrNull(v: string | null): number | null {
+  if (v === null || v.trim() === '') return null;
+  try {
+    return parseAngleAttr('', v);
+  } catch {
+    return null;
+  }
+}

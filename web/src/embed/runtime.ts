@@ -3,9 +3,9 @@
 // one fetch per photometry URL, and one animation-frame loop that draws only the viewers that are
 // visible and have something new to show, within a time budget per frame so that many viewers never
 // block the page. Module scope only: nothing is put on `window`.
-import init, { App, GpuDevice, photometryInfo, polarSamplesOf, colormapStops } from '../../../public/pkg/polylight.js';
+import init, { App, GpuDevice, photometryInfo, polarSamplesOf, colormapStops, aimedPose } from '../../../public/pkg/polylight.js';
 
-export { App, photometryInfo, polarSamplesOf, colormapStops };
+export { App, photometryInfo, polarSamplesOf, colormapStops, aimedPose };
 
 let wasmUrl: string | URL | null = null;
 let wasmReady: Promise<void> | null = null;

@@ -226,9 +226,22 @@ test('attributes change the view, reflect to properties and fire change events',
   assert.ok(meanAbsDiff(three, orbit) > 5, 'camera-orbit did not move the camera');
   assert.match(await page.evaluate(() => document.getElementById('v').currentOrbit), /^120\.0deg 30\.0deg 2\.00m$/);
   // mounting-height lowers the luminaires
-  await step(() => document.getElementById('v').setAttribute('mounting-height', '2.0'));
+  const lowered = await step(() => document.getElementById('v').setAttribute('mounting-height', '2.0'));
   const z = await page.evaluate(() => JSON.parse(document.getElementById('v').sceneJson()).luminaires.map((l) => l.position[2]));
   assert.deepEqual(z, [2, 2, 2]);
+  // rotation and tilt aim every luminaire (docs/conventions.md, "Aiming"): C0 = +Y, the nadir 35° towards it
+  const aimed = await step(() => { const v = document.getElementById('v'); v.setAttribute('rotation', '90deg'); v.tilt = 35; });
+  const poses = await page.evaluate(() => JSON.parse(document.getElementById('v').sceneJson()).luminaires.map((l) => [...l.nadir, ...l.c0, l.position[2]]));
+  const [st, ct] = [Math.sin((35 * Math.PI) / 180), Math.cos((35 * Math.PI) / 180)];
+  assert.equal(poses.length, 3);
+  for (const p of poses) assert.ok([0, st, -ct, 0, ct, st, 2].every((v, k) => Math.abs(p[k] - v) < 1e-12), `pose ${p}`);
+  assert.deepEqual(await page.evaluate(() => { const v = document.getElementById('v'); return [v.rotation, v.tilt, v.getAttribute('tilt')]; }), [90, 35, '35']);
+  assert.ok(meanAbsDiff(lowered, aimed) > 1, 'tilting the luminaires did not change the picture');
+  await page.evaluate(() => document.getElementById('v').setAttribute('tilt', 'steep'));
+  await page.waitForFunction(() => document.getElementById('v').state === 'error', null, { timeout: 60000 });
+  assert.match(await page.evaluate(() => document.getElementById('v').shadowRoot.querySelector('[part=error]').textContent), /^tilt="steep": not an angle/);
+  await step(() => { const v = document.getElementById('v'); v.rotation = null; v.tilt = null; });
+  assert.deepEqual(await page.evaluate(() => JSON.parse(document.getElementById('v').sceneJson()).luminaires[0].nadir), [0, 0, -1]);
   // method
   await step(() => document.getElementById('v').setAttribute('method', 'point'));
   assert.equal(await page.evaluate(() => JSON.parse(document.getElementById('v').sceneJson()).method), 'point');

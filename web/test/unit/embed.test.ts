@@ -2,7 +2,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  ROOMS, isPreset, roomFromScene, parseNumberAttr, parseCountAttr, parseSpacing, layout, mountingZ, parseOrbit,
+  ROOMS, isPreset, roomFromScene, parseNumberAttr, parseCountAttr, parseAngleAttr, parseSpacing, layout, mountingZ, parseOrbit,
   formatOrbit, maxInside, resolveOrbit, cameraFor, autoExposure, parseView, parseInteraction, parseLoading, type Vec3,
 } from '../../src/embed/logic.ts';
 
@@ -28,6 +28,17 @@ test('a scene URL gives the room; bad sizes are one clear error', () => {
   assert.equal(r.boxes.length, 1);
   assert.throws(() => roomFromScene({ room: { size: [5, -3, 2] } }), /room\.size/);
   assert.throws(() => roomFromScene({}), /room\.size/);
+});
+
+test('rotation and tilt: degrees or radians, absent is 0, anything else one error naming the attribute', () => {
+  assert.equal(parseAngleAttr('tilt', null), 0);
+  assert.equal(parseAngleAttr('tilt', ''), 0);
+  assert.equal(parseAngleAttr('tilt', '30'), 30);
+  assert.equal(parseAngleAttr('tilt', ' -12.5deg '), -12.5);
+  assert.ok(Math.abs(parseAngleAttr('rotation', '0.5rad') - 28.64788975654116) < 1e-12);
+  assert.throws(() => parseAngleAttr('tilt', 'steep'), /^Error: tilt="steep": not an angle/);
+  assert.throws(() => parseAngleAttr('rotation', '1e999'), /rotation="1e999"/);
+  assert.throws(() => parseAngleAttr('tilt', '30 deg'), /tilt="30 deg"/);
 });
 
 test('number, count and spacing attributes', () => {
