@@ -110,7 +110,9 @@ fn profile_cgamma(li: u32, c_deg: f32, gamma_deg: f32) -> f32 {
     return max(a + (b - a) * tv, 0.0);
 }
 
-// Intensity (cd) towards a direction in the luminaire frame; cos γ = −z/|d|, C = atan2(y, x)
+// Intensity (cd) towards a direction in the luminaire frame; cos γ = −z/|d|, C = atan2(y, x), and C = 0
+// within photometry::POLE_AXIS_RAD = 1e-5 rad of the axis (|d_xy| ≤ 1e-5·|d_z|: on the axis C is
+// undefined and f32 rounding of a direction meant to lie on it would pick a random C plane)
 // (photometry::direction_to_cgamma). γ via atan2 keeps precision near the nadir; zero reads as nadir.
 // One lookup written once: a second call under an `if` (for d = 0) would run on every lane of a SIMD
 // software rasteriser, both sides of a branch executing under a lane mask.
@@ -119,7 +121,7 @@ fn intensity_local(li: u32, d: vec3f) -> f32 {
     let zero = rxy == 0.0 && d.z == 0.0;
     let g = select(degrees(atan2(rxy, -d.z)), 0.0, zero);
     var c = 0.0;
-    if (rxy > 0.0) {
+    if (rxy > 1e-5 * abs(d.z)) {
         c = degrees(atan2(d.y, d.x));
         if (c < 0.0) { c = c + 360.0; }
     }

@@ -11,6 +11,9 @@
 //!   "exposure": 0.02, "method": "cubature" }
 //! ```
 //!
+//! A luminaire may give `"aim": [rotation_deg, tilt_deg]` instead of `nadir` and `c0`
+//! (docs/conventions.md, "Aiming"; [`parse_aim`]); the scene written back holds the pose as nadir and c0.
+//!
 //! Every field is validated and a bad one gets one error naming it (`luminaires[2].nadir: expected 3
 //! finite numbers`); so does a field the format does not know (`camera.fov: unknown field (known: …)`),
 //! which would otherwise be dropped without a word. Keys starting with `_` or `$`, and `name`,
@@ -185,6 +188,22 @@ pub(crate) fn known_keys(o: &Map<String, Value>, field: &str, known: &[&str]) ->
         }
     }
     Ok(())
+}
+
+/// A luminaire's `aim` field (docs/conventions.md, "Aiming"): `[rotation_deg, tilt_deg]`, the
+/// alternative to `nadir` and `c0`, which it may not be given with; `Ok(None)` when absent. Returns
+/// (nadir, c0) of `luminaire::aimed_pose`. `field` names the luminaire object in the errors. Shared
+/// by the scene's luminaires and `polylight shade`'s.
+pub(crate) fn parse_aim(o: &Map<String, Value>, field: &str) -> Result<Option<(DVec3, DVec3)>, String> {
+    let Some(v) = o.get("aim") else { return Ok(None) };
+    let f = join(field, "aim");
+    if let Some(k) = ["nadir", "c0"].into_iter().find(|k| o.contains_key(*k)) {
+        return Err(err(&f, format!("give either aim or {k} (and c0 / nadir), not both")));
+    }
+    let a = v.as_array().filter(|a| a.len() == 2).ok_or_else(|| err(&f, "expected [rotation_deg, tilt_deg]: 2 finite numbers"))?;
+    let r = get_num(&a[0], &format!("{f}[0]"))?;
+    let t = get_num(&a[1], &format!("{f}[1]"))?;
+    crate::luminaire::aimed_pose(r, t).map(Some).map_err(|e| err(&f, e))
 }
 
 fn join(field: &str, key: &str) -> String {
@@ -507,20 +526,23 @@ fn push_face(out: &mut Vec<Triangle>, lo: DVec3, hi: DVec3, axis: usize, side: u
 
 fn parse_luminaire(v: &Value, f: &str, photometry: &mut dyn FnMut(&str) -> Result<Arc<Photometry>, String>) -> Result<SceneLuminaire, String> {
     let o = obj(v, f)?;
-    known_keys(o, f, &["photometry", "position", "nadir", "c0", "polygon", "dimming"])?;
+    known_keys(o, f, &["photometry", "position", "nadir", "c0", "aim", "polygon", "dimming"])?;
     let path = req(o, "photometry", f)?.as_str().ok_or_else(|| err(&join(f, "photometry"), "expected a path (string)"))?.to_string();
     let position = get_vec3(req(o, "position", f)?, &join(f, "position"))?;
-    let nadir = match o.get("nadir") {
-        None => DVec3::new(0.0, 0.0, -1.0),
-        Some(n) => get_vec3(n, &join(f, "nadir"))?,
+    let aim = parse_aim(o, f)?;
+    let nadir = match (aim, o.get("nadir")) {
+        (Some((n, _)), _) => n,
+        (None, None) => DVec3::new(0.0, 0.0, -1.0),
+        (None, Some(n)) => get_vec3(n, &join(f, "nadir"))?,
     };
     // (the checks of Luminaire::new, named by the scene's fields: any nonzero length is a direction)
     let Some(nadir_u) = crate::shading::geometry::unit_direction(nadir) else {
         return Err(err(&join(f, "nadir"), "must be a nonzero vector"));
     };
-    let c0 = match o.get("c0") {
-        None => DVec3::X,
-        Some(c) => get_vec3(c, &join(f, "c0"))?,
+    let c0 = match (aim, o.get("c0")) {
+        (Some((_, c)), _) => c,
+        (None, None) => DVec3::X,
+        (None, Some(c)) => get_vec3(c, &join(f, "c0"))?,
     };
     match crate::shading::geometry::unit_direction(c0) {
         Some(c0u) if (c0u - nadir_u * c0u.dot(nadir_u)).length() >= 1e-6 => {}

@@ -67,6 +67,12 @@ fn gpu_frame(s: &Scene, band: Option<u32>, m: Method) -> (Vec<f32>, Vec<[f32; 4]
 
 /// [`check`] in scene `s`, in bands of `band` pixels when given.
 fn check_in(s: &Scene, band: Option<u32>, m: Method, cpu: &dyn Fn(&Scene, glam::DVec3, glam::DVec3) -> f64) -> (f64, usize, usize, f64) {
+    check_in_except(s, band, m, cpu, &|_| false)
+}
+
+/// [`check_in`], leaving out of the comparison the pixels whose world point `skip` names (each is
+/// still checked finite and ≥ 0).
+fn check_in_except(s: &Scene, band: Option<u32>, m: Method, cpu: &dyn Fn(&Scene, glam::DVec3, glam::DVec3) -> f64, skip: &dyn Fn(glam::DVec3) -> bool) -> (f64, usize, usize, f64) {
     let (e, gp, gn) = gpu_frame(s, band, m);
     let cpu_e: Vec<f64> = (0..e.len()).map(|i| if gp[i][3] < 0.0 { 0.0 } else { cpu(s, d3(gp[i]), d3(gn[i])) }).collect();
     let emax = cpu_e.iter().copied().fold(0.0, f64::max);
@@ -74,7 +80,7 @@ fn check_in(s: &Scene, band: Option<u32>, m: Method, cpu: &dyn Fn(&Scene, glam::
     let (mut n, mut flips, mut worst, mut worst_ok) = (0, 0, 0.0f64, 0.0f64);
     for i in 0..e.len() {
         assert!(e[i].is_finite() && e[i] >= 0.0, "{}: pixel {i} is {}", m.label(), e[i]);
-        if cpu_e[i] < 1e-3 * emax {
+        if cpu_e[i] < 1e-3 * emax || skip(d3(gp[i])) {
             continue;
         }
         n += 1;
@@ -370,5 +376,98 @@ fn one_pipeline_serves_every_level_count_and_tolerance() {
             assert!(fresh == *e, "{m}: after the family's other values it differs from a fresh renderer's frame");
         }
         assert!(switched[0] != switched[1] && switched[1] != switched[2], "{family:?}: the values gave the same frame");
+    }
+}
+
+/// Aimed luminaires (docs/conventions.md, "Aiming"): one 8 cm above the desk at its lowest corner,
+/// tilted 35°, the ceiling one turned into a wall washer (tilted 70° towards the wall y = 3), a far one
+/// tilted 50°: light planes that are neither horizontal nor axis-aligned, for `auto`'s bound, its
+/// elevation bins and its Gauss nodes, and for the cubatures' fans. The desk luminaire's synthetic file
+/// gives a different intensity per C plane at γ = 0; before C was fixed at 0 within 10⁻⁵ rad of the
+/// axis (photometry::POLE_AXIS_RAD) the corner at the foot point, whose direction lies on the axis up
+/// to rounding, took a random plane, and GPU and CPU (and the CPU against itself 1 µm away) differed by
+/// up to 65 % at the desk: the jitter check below.
+#[test]
+fn methods_match_cpu_for_aimed_luminaires() {
+    let a = Arc::new(asymmetric(900.0, 0.6, 0.3));
+    // as `asymmetric`, but one value at γ = 0 (as every real file): its C variation grows with sin γ
+    let c = Arc::new(photometry((0..24).map(|i| i as f64 * 15.0).collect(), (0..=36).map(|j| j as f64 * 5.0).collect(), 0.6, 0.3, |c, g| {
+        let gr = g.to_radians();
+        900.0 * (gr.cos().max(0.0).powf(1.5) * (1.0 + 0.6 * c.to_radians().cos() * gr.sin()) + 0.15 * (-gr.cos()).max(0.0)) + 5.0 * gr.sin()
+    }));
+    let b = Arc::new(lambertian(400.0, 0.3, 0.3));
+    let lum = |ph: &str, pos: [f64; 3], rot: f64, tilt: f64, dim: f64| {
+        let (n, c0) = polylight::luminaire::aimed_pose(rot, tilt).unwrap();
+        format!(r#"{{"photometry":"{ph}","position":[{},{},{}],"nadir":[{},{},{}],"c0":[{},{},{}],"dimming":{dim}}}"#, pos[0], pos[1], pos[2], n.x, n.y, n.z, c0.x, c0.y, c0.z)
+    };
+    let lums = [
+        lum("a", [2.1, 1.4, 1.0], 20.0, 35.0, 1.0),
+        lum("b", [1.0, 2.2, 2.6], 90.0, 70.0, 0.7),
+        lum("b", [8.0, 0.8, 2.6], 180.0, 50.0, 0.05),
+    ];
+    let aimed = |a: &Arc<polylight::photometry::Photometry>| {
+        scene(
+            &format!(
+                r#"{{"room":{{"size":[30,3,2.8]}},
+                "boxes":[{{"min":[1.6,1.0,0],"max":[2.6,1.8,0.75],"reflectance":0.4}}],
+                "luminaires":[{}],
+                "camera":{{"position":[3.4,0.4,1.6],"target":[1.6,1.8,1.2],"fov_y_deg":80}},
+                "method":"auto"}}"#,
+                lums.join(",")
+            ),
+            &[("a", a.clone()), ("b", b.clone())],
+        )
+    };
+    let per_lum = |m: Method| move |s: &Scene, p, n| -> f64 { s.luminaires.iter().map(|l| l.dimming * shading::illuminance(m, &l.luminaire, p, n)).sum() };
+    let auto_cpu = |s: &Scene, p, n| {
+        let lums: Vec<(&polylight::luminaire::Luminaire, f64)> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+        auto::illuminance_scene(&lums, p, n).0
+    };
+    type Cpu = Box<dyn Fn(&Scene, glam::DVec3, glam::DVec3) -> f64>;
+    let ms = [Method::Cubature, Method::CubatureDotout, Method::CubatureAdaptive { levels: 1 }, Method::CubatureAdaptive { levels: 2 }];
+    let mut checks: Vec<(Method, Cpu)> = ms.iter().map(|&m| (m, Box::new(per_lum(m)) as Cpu)).collect();
+    checks.push((Method::parse("auto").unwrap(), Box::new(auto_cpu)));
+    // every method with the pole-continuous file; the paper's cubature also with the synthetic file
+    // that is not (the adaptive methods split where the luminance jumps, and at a jump as wide as
+    // that file's 0.4–1.6 × I₀ around the axis, f32 and f64 split differently). Left out: points
+    // within 10⁻⁴ of their distance from a luminaire's light plane (GPU_PLANE_F32 below).
+    let in_plane = |s: &Scene| {
+        let planes: Vec<(glam::DVec3, glam::DVec3)> = s.luminaires.iter().map(|l| (l.luminaire.position, l.luminaire.nadir)).collect();
+        move |p: glam::DVec3| planes.iter().any(|(c, n)| (p - *c).dot(*n).abs() < 1e-4 * (p - *c).length())
+    };
+    for (s, methods) in [(aimed(&c), &checks[..]), (aimed(&a), &checks[..2])] {
+        let skip = in_plane(&s);
+        for (m, cpu) in methods {
+            let (worst, n, flips, _) = check_in_except(&s, None, *m, cpu.as_ref(), &skip);
+            assert!(n > 2000, "{}: only {n} pixels", m.label());
+            // one level: where two fan triangles' split indicators nearly tie (this pose has such
+            // regions) f32 and f64 split different ones: the GPU 2786.8 lx, the CPU 2901.1 at a desk
+            // pixel, `reference` 2646.3 — both within the one level's own error there
+            let (share, most) = if *m == (Method::CubatureAdaptive { levels: 1 }) { (100, 0.05) } else { (200, 0.03) };
+            assert!(flips * share <= n && worst <= most, "{}: {flips} of {n} pixels over {TOL}, worst {worst}", m.label());
+        }
+    }
+    // GPU_PLANE_F32: at a wall point 1.4·10⁻⁵ m (5·10⁻⁶ of its distance) off the desk luminaire's light
+    // plane, the GPU's dot-out family (Lambert's edge sum per fan triangle, in f32) gives that
+    // luminaire 1.9 lx where the CPU's (f64) and every method's reference give 0.42: the projected
+    // solid angle of a polygon seen edge-on is O(h) while the edge terms are O(1) and cancel, and
+    // f32 coordinates cannot resolve h there. Such points are few (one pixel of this frame) and
+    // their value finite, ≥ 0 and bounded; docs/methods.md, "Robustness".
+    let s = aimed(&c);
+    let skip = in_plane(&s);
+    let (e, gp, _) = gpu_frame(&s, None, Method::CubatureDotout);
+    let left_out = (0..e.len()).filter(|&i| gp[i][3] >= 0.0 && skip(d3(gp[i]))).count();
+    assert!(left_out * 1000 <= e.len(), "{left_out} of {} pixels within 1e-4 of a light plane", e.len());
+    // the CPU against itself 1 µm away, at desk points under the tilted luminaire's low end (the
+    // synthetic file: before the pole fix these jumped by tens of per cent)
+    let s = aimed(&a);
+    let l = &s.luminaires[0].luminaire;
+    for (x, y) in [(1.943, 1.342), (1.97, 1.376), (2.049, 1.478), (1.968, 1.228)] {
+        let p = glam::DVec3::new(x, y, 0.75);
+        let e0 = shading::illuminance(Method::Cubature, l, p, glam::DVec3::Z);
+        for d in [1e-6, -1e-6, 1e-5] {
+            let e1 = shading::illuminance(Method::Cubature, l, p + glam::DVec3::new(d, 0.5 * d, 0.0), glam::DVec3::Z);
+            assert!((e1 - e0).abs() <= 1e-3 * e0, "cubature at {p} {e0} lx, {d} m away {e1} lx");
+        }
     }
 }

@@ -173,3 +173,33 @@ fn unknown_fields_are_named_and_annotations_pass() {
     v.pointer_mut("/room").unwrap().as_object_mut().unwrap().insert("name".into(), serde_json::json!("x"));
     assert!(load(&v).unwrap_err().contains("room.name: unknown field"), "annotation names pass at the top only");
 }
+
+/// `"aim": [rotation_deg, tilt_deg]` instead of nadir and c0 (docs/conventions.md, "Aiming"), and one
+/// error naming the field for a bad or doubled one.
+#[test]
+fn aim_poses_a_luminaire_instead_of_nadir_and_c0() {
+    let mut v = base();
+    v["luminaires"][0]["aim"] = serde_json::json!([90, 30]);
+    let s = load(&v).unwrap();
+    let (n, c0) = polylight::luminaire::aimed_pose(90.0, 30.0).unwrap();
+    let l = &s.luminaires[0].luminaire;
+    assert!((l.nadir - n).length() < 1e-12 && (l.c0 - c0).length() < 1e-12, "{} {}", l.nadir, l.c0);
+    assert!((l.nadir - DVec3::new(0.0, 0.5, -(0.75f64).sqrt())).length() < 1e-12, "leans towards C0 = +Y: {}", l.nadir);
+    // written back as nadir and c0: the same pose
+    let back = load(&s.to_json()).unwrap();
+    assert!((back.luminaires[0].luminaire.nadir - n).length() < 1e-12);
+    for (val, want) in [
+        (serde_json::json!([90]), "luminaires[0].aim: expected [rotation_deg, tilt_deg]"),
+        (serde_json::json!([90, "x"]), "luminaires[0].aim[1]: expected a finite number"),
+        (serde_json::json!({"tilt": 3}), "luminaires[0].aim: expected [rotation_deg, tilt_deg]"),
+    ] {
+        let mut v = base();
+        v["luminaires"][0]["aim"] = val;
+        let e = load(&v).err().expect("accepted");
+        assert!(e.contains(want), "got '{e}', want '{want}'");
+    }
+    let mut v = base();
+    v["luminaires"][1]["aim"] = serde_json::json!([0, 10]);
+    let e = load(&v).err().expect("aim with nadir accepted");
+    assert!(e.contains("luminaires[1].aim: give either aim or nadir"), "{e}");
+}

@@ -186,3 +186,24 @@ fn an_eye_behind_the_surface_sees_no_luminance() {
         assert!(a[i]["illuminance_lx"]["point"].as_f64().unwrap() > 0.0, "the illuminance does not depend on the eye");
     }
 }
+
+/// `"aim"` on a query's luminaire answers as the nadir and c0 it stands for; with nadir it is an error.
+#[test]
+fn aim_is_the_pose_it_stands_for() {
+    let f = data("ASA_15M_R2.ies");
+    let (n, c0) = polylight::luminaire::aimed_pose(-30.0, 40.0).unwrap();
+    let input = [
+        format!(r#"{{"photometry": "{f}", "luminaire": {{"position": [0,0,3], "aim": [-30, 40]}}, "point": [1,0.5,0], "normal": [0,0,1], "methods": ["cubature", "reference"]}}"#),
+        format!(r#"{{"photometry": "{f}", "luminaire": {{"position": [0,0,3], "nadir": [{},{},{}], "c0": [{},{},{}]}}, "point": [1,0.5,0], "normal": [0,0,1], "methods": ["cubature", "reference"]}}"#, n.x, n.y, n.z, c0.x, c0.y, c0.z),
+        format!(r#"{{"photometry": "{f}", "luminaire": {{"position": [0,0,3]}}, "point": [1,0.5,0], "normal": [0,0,1], "methods": ["cubature"]}}"#),
+        format!(r#"{{"photometry": "{f}", "luminaire": {{"position": [0,0,3], "aim": [0, 10], "c0": [0,1,0]}}, "point": [1,0.5,0], "normal": [0,0,1]}}"#),
+    ]
+    .join("\n");
+    let (out, code) = shade(&input);
+    assert_eq!(code, 0);
+    assert_eq!(out.len(), 4, "{out:?}");
+    assert_eq!(out[0]["illuminance_lx"], out[1]["illuminance_lx"]);
+    assert_ne!(out[0]["illuminance_lx"]["cubature"], out[2]["illuminance_lx"]["cubature"], "the aim changed nothing");
+    let e = out[3]["error"].as_str().unwrap_or_default();
+    assert!(e.contains("luminaire.aim: give either aim or c0"), "{e}");
+}

@@ -3,7 +3,8 @@
 //! Each non-empty line of stdin is one query:
 //! `{"photometry": PATH, "luminaire": {"position": [x,y,z], "nadir": [0,0,-1], "c0": [1,0,0],
 //!   "polygon": [[x,y,z], …], "ngon": 16}, "point": [x,y,z], "normal": [x,y,z], "methods": ["all"]}`
-//! (nadir, c0, polygon, ngon and methods optional, with the defaults shown; polygon defaults to the
+//! (nadir, c0, polygon, ngon and methods optional, with the defaults shown; `"aim": [rotation_deg,
+//! tilt_deg]` instead of nadir and c0 aims the luminaire, docs/conventions.md "Aiming"; polygon defaults to the
 //! file's luminous area; a query without `luminaire` or without its `position` puts the luminous
 //! centre at the origin in the file's own frame: nadir −Z, C0 along +X). The answer, one line per query and in order, is
 //! `{"illuminance_lx": {"<method>": lux, …}}` keyed by the method names as given ("all" = every method,
@@ -85,7 +86,9 @@ pub fn answer(line: &str, cache: &mut Cache) -> Result<String, String> {
         None | Some(Value::Null) => &empty,
         Some(other) => return Err(format!("luminaire: expected an object, got {}", short(other))),
     };
-    crate::scene::known_keys(lo, "luminaire", &["position", "nadir", "c0", "polygon", "ngon", "dimming"])?;
+    crate::scene::known_keys(lo, "luminaire", &["position", "nadir", "c0", "aim", "polygon", "ngon", "dimming"])?;
+    // "aim": [rotation_deg, tilt_deg] instead of nadir and c0 (docs/conventions.md, "Aiming")
+    let aim = crate::scene::parse_aim(lo, "luminaire")?;
     // dimming (default 1, ≥ 0) scales the intensity, as in a scene
     let dimming = match lo.get("dimming") {
         None => 1.0,
@@ -98,13 +101,15 @@ pub fn answer(line: &str, cache: &mut Cache) -> Result<String, String> {
         Some(x) => vec3(x, "luminaire.position")?,
         None => DVec3::ZERO,
     };
-    let nadir = match lo.get("nadir") {
-        Some(x) => vec3(x, "luminaire.nadir")?,
-        None => DVec3::NEG_Z,
+    let nadir = match (aim, lo.get("nadir")) {
+        (Some((n, _)), _) => n,
+        (None, Some(x)) => vec3(x, "luminaire.nadir")?,
+        (None, None) => DVec3::NEG_Z,
     };
-    let c0 = match lo.get("c0") {
-        Some(x) => vec3(x, "luminaire.c0")?,
-        None => DVec3::X,
+    let c0 = match (aim, lo.get("c0")) {
+        (Some((_, c)), _) => c,
+        (None, Some(x)) => vec3(x, "luminaire.c0")?,
+        (None, None) => DVec3::X,
     };
     let polygon = match lo.get("polygon") {
         None | Some(Value::Null) => None,

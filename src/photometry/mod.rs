@@ -557,15 +557,25 @@ impl Photometry {
     }
 }
 
+/// Within this angle (radians) of the nadir–zenith axis C is 0 (docs/conventions.md, "The C/γ system"):
+/// on the axis C is undefined, and a direction that should lie on it (towards a polygon point straight
+/// above or below the shading point, once the luminaire is tilted) has rounding noise for its
+/// horizontal part — in f32 on the GPU up to a few 10⁻⁶ of its length at 1 cm — whose atan2 would pick
+/// a random C plane, and a file whose planes disagree at γ = 0 a random intensity.
+pub const POLE_AXIS_RAD: f64 = 1e-5;
+
 /// C and γ (degrees) of a direction in the luminaire frame (x = C0, y = C90, z = up):
-/// cos γ = −z/|d|, C = atan2(y, x) in [0, 360). A zero or non-finite vector reads as nadir.
+/// cos γ = −z/|d|, C = atan2(y, x) in [0, 360), and C = 0 within [`POLE_AXIS_RAD`] of the axis
+/// (|d_xy| ≤ POLE_AXIS_RAD·|d_z|; the WGSL twin, `intensity_local`, tests the same). A zero or
+/// non-finite vector reads as nadir.
 pub fn direction_to_cgamma(d: DVec3) -> (f64, f64) {
     let len = d.length();
     if !(len > 0.0) || !len.is_finite() {
         return (0.0, 0.0);
     }
     let g = (-d.z / len).clamp(-1.0, 1.0).acos().to_degrees();
-    let c = if d.x == 0.0 && d.y == 0.0 { 0.0 } else { d.y.atan2(d.x).to_degrees().rem_euclid(360.0) };
+    let rxy = (d.x * d.x + d.y * d.y).sqrt();
+    let c = if rxy > POLE_AXIS_RAD * d.z.abs() { d.y.atan2(d.x).to_degrees().rem_euclid(360.0) } else { 0.0 };
     (c, g)
 }
 
