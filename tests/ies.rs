@@ -116,7 +116,13 @@ fn full_set_with_360_drops_the_duplicate() {
     check_grid(&p, &[0.0, 90.0, 180.0, 270.0], &v, |c| c, 1.0);
     // between 270 and 360 the model interpolates towards the 0° plane
     assert!(close(p.intensity(315.0, 30.0), 0.5 * (f(270.0, 30.0) + f(0.0, 30.0))));
-    assert!(p.warnings.is_empty(), "{:?}", p.warnings);
+    // the synthetic table's planes disagree at γ = 0 and 180 (one direction each): one warning each
+    // (docs/conventions.md, "The C/γ system"), and nothing else
+    assert_eq!(p.warnings.len(), 2, "{:?}", p.warnings);
+    assert!(p.warnings[0].starts_with("the C planes give 1000 to 3700 cd at γ = 0° (one direction, the nadir): the axis takes C0's 1000 cd"), "{}", p.warnings[0]);
+    assert!(p.warnings[1].contains("at γ = 180° (one direction, the zenith)"), "{}", p.warnings[1]);
+    // a real file's planes agree there: no such warning
+    assert!(!load("ASA_15M_R2.ies").warnings.iter().any(|w| w.contains("one direction")));
 }
 
 #[test]

@@ -555,6 +555,7 @@ pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
         p.warnings.extend(p.dark_warning());
     }
     p.warnings.extend(p.single_gamma_warning());
+    p.warnings.extend(p.pole_warnings());
     if let Some(s) = p.stated_flux_lm {
         let f = p.flux_lm();
         if s > 0.0 && f > 1.05 * s {

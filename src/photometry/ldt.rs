@@ -570,6 +570,7 @@ pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
     p.validate()?;
     p.warnings.extend(p.dark_warning());
     p.warnings.extend(p.single_gamma_warning());
+    p.warnings.extend(p.pole_warnings());
 
     // Integrated flux against what the file states (> 5 % apart: a warning).
     if let Some(s) = p.stated_flux_lm {

@@ -318,6 +318,30 @@ impl Photometry {
         (!self.candela.iter().any(|v| *v > 0.0)).then(|| "no intensity in the table is above 0 cd: the luminaire emits no light".to_string())
     }
 
+    /// Warnings for a table whose C planes disagree at γ = 0° or 180° by more than 1 % of its largest
+    /// intensity: each is one direction (the nadir, the zenith), whose intensity is C0's there
+    /// ([`POLE_AXIS_RAD`]); nearby directions take their own plane's value.
+    pub(crate) fn pole_warnings(&self) -> Vec<String> {
+        let (nc, ng) = (self.c_angles.len(), self.gamma_angles.len());
+        let max = self.max_cd();
+        let mut out = Vec::new();
+        for (gi, name) in [(0, "nadir"), (ng - 1, "zenith")] {
+            let g = self.gamma_angles[gi];
+            if nc < 2 || (g != 0.0 && g != 180.0) || (gi == ng - 1 && gi == 0) {
+                continue;
+            }
+            let row = (0..nc).map(|ci| self.candela[ci * ng + gi]);
+            let (lo, hi) = row.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+            if hi - lo > 0.01 * max {
+                out.push(format!(
+                    "the C planes give {lo} to {hi} cd at γ = {g}° (one direction, the {name}): the axis takes C0's {} cd",
+                    self.intensity(0.0, g)
+                ));
+            }
+        }
+        out
+    }
+
     /// The warning for a table of a single gamma angle (the intensity is defined in that one
     /// direction per C plane and 0 at every other gamma: it integrates to 0 lm), or None.
     pub(crate) fn single_gamma_warning(&self) -> Option<String> {
