@@ -51,7 +51,15 @@ fn cub_triangle(qy: Query, m: u32, t: u32, cq: CubCorner, cn: CubCorner, cb: Cub
         return omega * lm * km;
     }
     let cs = cq.c + cn.c + cb.c;
-    let proj = 0.5 * abs(lambert_edge(cq.v, cn.v, qy.n) + lambert_edge(cn.v, cb.v, qy.n) + lambert_edge(cb.v, cq.v, qy.n));
+    let e0 = lambert_edge(cq.v, cn.v, qy.n);
+    let e1 = lambert_edge(cn.v, cb.v, qy.n);
+    let e2 = lambert_edge(cb.v, cq.v, qy.n);
+    var proj = 0.5 * abs(e0 + e1 + e2);
+    // seen edge-on from near the light plane (every |cos θ_out| ≤ 1e-4) the terms cancel to O(h) and
+    // f32 keeps ~1e-6 of them: Ω·mean(cos θ_in) there (cubature_adaptive::EDGE_CANCEL; Ω is O(h) itself)
+    if (max(cq.c, max(cn.c, cb.c)) <= 1e-4 && proj <= 1e-5 * (abs(e0) + abs(e1) + abs(e2))) {
+        proj = omega * (cq.k + cn.k + cb.k) / 3.0;
+    }
     return proj * (cq.i + cn.i + cb.i) * a_inv / cs;
 }
 

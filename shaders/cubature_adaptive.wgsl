@@ -2,8 +2,9 @@
 // polygon around q, one profile lookup per node; per triangle E_T = L̄_T · P_T with
 // L̄_T = Σ Iᵢ / (A·Σ cᵢ), cᵢ = max(|cos θ_out,i|, 1e-6), and P_T the exact projected solid angle by
 // Lambert's edge sum ½|Σ Θ_e n·Γ_e| from per-edge terms (the fan's radial edges shared by two
-// triangles; Ω·mean(cos θ_in) where every edge spans < 0.02 rad, where f32 loses the edge sum to
-// cancellation). Greedy refinement: while the largest indicator — (Lmax − Lmin)·P_T when the
+// triangles; Ω·mean(cos θ_in) where every edge spans < 0.02 rad, or where a triangle seen edge-on
+// from near its light plane (every |cos θ_out| ≤ 1e-4) has a sum ≤ 1e-5 of its terms' magnitudes,
+// where f32 loses the edge sum to cancellation). Greedy refinement: while the largest indicator — (Lmax − Lmin)·P_T when the
 // corners differ by > 10 % of Lmax, at least E_T when an edge spans > 0.35 rad — exceeds 3 % of the
 // unsplit estimate E₀ and the budget of ca_levels() extra lookups per fan triangle lasts, bisect
 // that triangle at the angular midpoint u_m = normalize(uₐ + u_b) of its edge with the largest
@@ -28,6 +29,8 @@ const CA_SPLIT: f32 = 0.1;
 const CA_REL_TOL: f32 = 0.03;
 const CA_SPAN: f32 = 0.35;
 const CA_SMALL_CHORD: f32 = 0.02;
+const CA_CANCEL: f32 = 1e-5;
+const CA_EDGE_ON: f32 = 1e-4;
 const CA_LINEAR_SPREAD: f32 = 0.05;
 const CA_LINEAR_MIN_COS: f32 = 0.05;
 const CA_MAX_TRIS: u32 = 64u;
@@ -90,7 +93,10 @@ fn ca_finish(t0: CaTri, n: vec3f) -> CaTri {
     var t = t0;
     let thmax = max(t.th.x, max(t.th.y, t.th.z));
     var psa = 0.5 * abs(t.t.x + t.t.y + t.t.z);
-    if (thmax < CA_SMALL_CHORD) {
+    // Ω·mean(cos θ_in) also where the triangle is seen edge-on (every |cos θ_out| ≤ 1e-4) and its edge
+    // sum has cancelled to ≤ 1e-5 of its terms (terms O(θ), sum O(θ·h/r); cubature_adaptive::EDGE_CANCEL)
+    let edge_on = max(t.w.x, max(t.w.y, t.w.z)) <= CA_EDGE_ON && psa <= CA_CANCEL * (abs(t.t.x) + abs(t.t.y) + abs(t.t.z));
+    if (thmax < CA_SMALL_CHORD || edge_on) {
         let k = max(dot(n, t.ua), 0.0) + max(dot(n, t.ub), 0.0) + max(dot(n, t.uc), 0.0);
         psa = solid_angle(t.ua, t.ub, t.uc) * k / 3.0;
     }

@@ -67,12 +67,6 @@ fn gpu_frame(s: &Scene, band: Option<u32>, m: Method) -> (Vec<f32>, Vec<[f32; 4]
 
 /// [`check`] in scene `s`, in bands of `band` pixels when given.
 fn check_in(s: &Scene, band: Option<u32>, m: Method, cpu: &dyn Fn(&Scene, glam::DVec3, glam::DVec3) -> f64) -> (f64, usize, usize, f64) {
-    check_in_except(s, band, m, cpu, &|_| false)
-}
-
-/// [`check_in`], leaving out of the comparison the pixels whose world point `skip` names (each is
-/// still checked finite and ≥ 0).
-fn check_in_except(s: &Scene, band: Option<u32>, m: Method, cpu: &dyn Fn(&Scene, glam::DVec3, glam::DVec3) -> f64, skip: &dyn Fn(glam::DVec3) -> bool) -> (f64, usize, usize, f64) {
     let (e, gp, gn) = gpu_frame(s, band, m);
     let cpu_e: Vec<f64> = (0..e.len()).map(|i| if gp[i][3] < 0.0 { 0.0 } else { cpu(s, d3(gp[i]), d3(gn[i])) }).collect();
     let emax = cpu_e.iter().copied().fold(0.0, f64::max);
@@ -80,7 +74,7 @@ fn check_in_except(s: &Scene, band: Option<u32>, m: Method, cpu: &dyn Fn(&Scene,
     let (mut n, mut flips, mut worst, mut worst_ok) = (0, 0, 0.0f64, 0.0f64);
     for i in 0..e.len() {
         assert!(e[i].is_finite() && e[i] >= 0.0, "{}: pixel {i} is {}", m.label(), e[i]);
-        if cpu_e[i] < 1e-3 * emax || skip(d3(gp[i])) {
+        if cpu_e[i] < 1e-3 * emax {
             continue;
         }
         n += 1;
@@ -429,16 +423,10 @@ fn methods_match_cpu_for_aimed_luminaires() {
     checks.push((Method::parse("auto").unwrap(), Box::new(auto_cpu)));
     // every method with the pole-continuous file; the paper's cubature also with the synthetic file
     // that is not (the adaptive methods split where the luminance jumps, and at a jump as wide as
-    // that file's 0.4–1.6 × I₀ around the axis, f32 and f64 split differently). Left out: points
-    // within 10⁻⁴ of their distance from a luminaire's light plane (GPU_PLANE_F32 below).
-    let in_plane = |s: &Scene| {
-        let planes: Vec<(glam::DVec3, glam::DVec3)> = s.luminaires.iter().map(|l| (l.luminaire.position, l.luminaire.nadir)).collect();
-        move |p: glam::DVec3| planes.iter().any(|(c, n)| (p - *c).dot(*n).abs() < 1e-4 * (p - *c).length())
-    };
+    // that file's 0.4–1.6 × I₀ around the axis, f32 and f64 split differently)
     for (s, methods) in [(aimed(&c), &checks[..]), (aimed(&a), &checks[..2])] {
-        let skip = in_plane(&s);
         for (m, cpu) in methods {
-            let (worst, n, flips, _) = check_in_except(&s, None, *m, cpu.as_ref(), &skip);
+            let (worst, n, flips, _) = check_in(&s, None, *m, cpu.as_ref());
             assert!(n > 2000, "{}: only {n} pixels", m.label());
             // one level: where two fan triangles' split indicators nearly tie (this pose has such
             // regions) f32 and f64 split different ones: the GPU 2786.8 lx, the CPU 2901.1 at a desk
@@ -447,17 +435,23 @@ fn methods_match_cpu_for_aimed_luminaires() {
             assert!(flips * share <= n && worst <= most, "{}: {flips} of {n} pixels over {TOL}, worst {worst}", m.label());
         }
     }
-    // GPU_PLANE_F32: at a wall point 1.4·10⁻⁵ m (5·10⁻⁶ of its distance) off the desk luminaire's light
-    // plane, the GPU's dot-out family (Lambert's edge sum per fan triangle, in f32) gives that
-    // luminaire 1.9 lx where the CPU's (f64) and every method's reference give 0.42: the projected
-    // solid angle of a polygon seen edge-on is O(h) while the edge terms are O(1) and cancel, and
-    // f32 coordinates cannot resolve h there. Such points are few (one pixel of this frame) and
-    // their value finite, ≥ 0 and bounded; docs/methods.md, "Robustness".
+    // A wall point 1.4·10⁻⁵ m (5·10⁻⁶ of its distance) off the desk luminaire's light plane: the dot-out
+    // family's Lambert edge sum of a polygon seen edge-on is O(h) from O(1) terms, which f32 lost (1.9
+    // lx against the CPU's 0.42 before cubature_adaptive::EDGE_CANCEL); pixel (48, 43) of this frame.
     let s = aimed(&c);
-    let skip = in_plane(&s);
-    let (e, gp, _) = gpu_frame(&s, None, Method::CubatureDotout);
-    let left_out = (0..e.len()).filter(|&i| gp[i][3] >= 0.0 && skip(d3(gp[i]))).count();
-    assert!(left_out * 1000 <= e.len(), "{left_out} of {} pixels within 1e-4 of a light plane", e.len());
+    let (p, n) = (glam::DVec3::new(0.14004111, 3.0000002, 0.09354615), -glam::DVec3::Y);
+    let l = &s.luminaires[0].luminaire;
+    assert!((p - l.position).dot(l.nadir).abs() < 1e-5 * (p - l.position).length());
+    let mut one = aimed(&c);
+    one.luminaires.truncate(1);
+    for m in [Method::CubatureDotout, Method::CubatureAdaptive { levels: 2 }] {
+        let (e, gp, gn) = gpu_frame(&one, None, m);
+        let i = (0..e.len()).min_by(|&i, &j| (d3(gp[i]) - p).length().total_cmp(&(d3(gp[j]) - p).length())).unwrap();
+        assert!((d3(gp[i]) - p).length() < 1e-5 && (d3(gn[i]) - n).length() < 1e-6, "pixel {i}: {:?}", gp[i]);
+        let cpu = shading::illuminance(m, l, d3(gp[i]), d3(gn[i]));
+        eprintln!("{} on the light plane: GPU {} lx, CPU {cpu:.4} lx", m.label(), e[i]);
+        assert!((e[i] as f64 - cpu).abs() <= 0.01 * cpu, "{} on the light plane: GPU {} lx, CPU {cpu} lx", m.label(), e[i]);
+    }
     // the CPU against itself 1 µm away, at desk points under the tilted luminaire's low end (the
     // synthetic file: before the pole fix these jumped by tens of per cent)
     let s = aimed(&a);

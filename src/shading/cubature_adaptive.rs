@@ -65,7 +65,13 @@
 //! takes P_T = Ω_T·mean(cos θ_in,i) where every edge of T spans less than [`SMALL_CHORD`] rad, which
 //! agrees with the edge sum to O(θ²) ≈ 4e-4 relative (cos θ_in is linear in ω: the mean of its corners
 //! is its mean over the planar triangle, and the spherical one differs from it at second order in the
-//! triangle's angular size θ).
+//! triangle's angular size θ). It does the same for a triangle seen edge-on from a point near its light
+//! plane (at a height h, distance r: every corner's |cos θ_out| ≤ [`EDGE_ON_COS`]) whose sum is at most
+//! [`EDGE_CANCEL`] of the sum of its terms' magnitudes (terms O(θ), sum O(θ·h/r)); the dot-out's
+//! luminance ΣI/(A·Σc) grows as r/h there and multiplies the lost digits. At h/r = 5·10⁻⁶ (a wall point 14 µm
+//! off a tilted luminaire's plane, 2.7 m away) f32 gave that luminaire 1.9 lx against 0.42
+//! (docs/methods.md, "Robustness"); Ω_T by Van Oosterom–Strackee's triple product is O(h) itself and
+//! keeps its digits: 0.412 lx there now.
 //! The WGSL twin (`shaders/cubature_adaptive.wgsl`) runs the same steps with fixed arrays (the
 //! list of at most [`MAX_ACTIVE`] triangles, step 3).
 use super::{COS_OUT_MIN, Query};
@@ -97,6 +103,13 @@ pub const MID_CACHE: usize = 16;
 /// Chord (≈ angle, rad) below which every edge of a triangle must lie for the WGSL twin to take its
 /// projected solid angle as Ω·mean(cos θ_in).
 pub const SMALL_CHORD: f64 = 0.02;
+/// Ratio |Σ terms| / Σ |terms| of a triangle's Lambert edge sum at or below which the WGSL twin takes
+/// its projected solid angle as Ω·mean(cos θ_in) (module comment; f32 keeps about 10⁻⁶ of the terms).
+pub const EDGE_CANCEL: f64 = 1e-5;
+/// Largest corner |cos θ_out| of a triangle that the WGSL twin counts as seen edge-on ([`EDGE_CANCEL`]).
+/// (Without it the ratio alone also took the ceiling 10 cm over round luminaires, where f32 holds and
+/// Ω·mean(cos θ_in) erred by 1 %: tests/gpu_adaptive_auto.rs, round luminaires.)
+pub const EDGE_ON_COS: f64 = 1e-4;
 
 #[derive(Clone, Copy, Default)]
 struct Tri {
