@@ -307,7 +307,8 @@ pub fn aimed_pose(rotation_deg: f64, tilt_deg: f64) -> Result<(DVec3, DVec3), St
     let (sr, cr) = rotation_deg.to_radians().sin_cos();
     let (st, ct) = tilt_deg.to_radians().sin_cos();
     let h = DVec3::new(cr, sr, 0.0);
-    Ok((h * st - DVec3::Z * ct, h * ct + DVec3::Z * st))
+    // (+ 0: no −0 components, which a scene file would show as "-0.0")
+    Ok((h * st - DVec3::Z * ct + DVec3::ZERO, h * ct + DVec3::Z * st + DVec3::ZERO))
 }
 
 /// The inverse of [`aimed_pose`]: (rotation, tilt) in degrees, rotation in (−180, 180], tilt in

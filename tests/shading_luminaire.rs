@@ -160,6 +160,9 @@ fn aimed_pose_and_its_inverse() {
     assert!((l.c90 - DVec3::Y).length() < 1e-12, "C90 is the tilt axis: {}", l.c90);
     // the intensity of γ = 0 now leaves along the tilted nadir, γ = 90° at C0 points up-and-along
     assert!(near(l.to_local(n), DVec3::NEG_Z));
+    // no −0 components (JSON would carry them): rotation 180 pointing down is exactly [0, 0, −1]
+    let (n, c0) = aimed_pose(180.0, 0.0).unwrap();
+    assert!(n.to_array().iter().chain(c0.to_array().iter()).all(|v| !(*v == 0.0 && v.is_sign_negative())), "{n:?} {c0:?}");
     // straight up and aimed horizontally
     let (n, c0) = aimed_pose(180.0, 180.0).unwrap();
     assert!(near(n, DVec3::Z) && near(c0, DVec3::X), "{n} {c0}");
