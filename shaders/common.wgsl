@@ -366,6 +366,14 @@ fn lambert_edge(a: vec3f, b: vec3f, n: vec3f) -> f32 {
     return angle_between(a / la, b / lb) * dot(n, c / cl);
 }
 
+// A fan triangle's Lambert edge sum `sum` (of terms whose magnitudes add to `abs_sum`) lost to f32:
+// the triangle seen edge-on (its corners' largest |cos θ_out| `cmax` ≤ 1e-4) and the sum cancelled
+// to ≤ 1e-5 of its terms (O(θ) terms, an O(θ·h/r) sum). The dot-out family then takes
+// Ω·mean(cos θ_in) (cubature_adaptive::EDGE_CANCEL, EDGE_ON_COS; docs/methods.md "Robustness").
+fn edge_sum_lost(sum: f32, abs_sum: f32, cmax: f32) -> bool {
+    return cmax <= 1e-4 && abs(sum) <= 1e-5 * abs_sum;
+}
+
 // A point light at x with scale·I(ω) (Query::point_light): scale·I(ω)·max(0, n·(x − p))/r / r².
 fn point_light(li: u32, qy: Query, x: vec3f, scale: f32) -> f32 {
     return point_light_at(li, qy.p, qy.n, x, scale);

@@ -55,9 +55,9 @@ fn cub_triangle(qy: Query, m: u32, t: u32, cq: CubCorner, cn: CubCorner, cb: Cub
     let e1 = lambert_edge(cn.v, cb.v, qy.n);
     let e2 = lambert_edge(cb.v, cq.v, qy.n);
     var proj = 0.5 * abs(e0 + e1 + e2);
-    // seen edge-on from near the light plane (every |cos θ_out| ≤ 1e-4) the terms cancel to O(h) and
-    // f32 keeps ~1e-6 of them: Ω·mean(cos θ_in) there (cubature_adaptive::EDGE_CANCEL; Ω is O(h) itself)
-    if (max(cq.c, max(cn.c, cb.c)) <= 1e-4 && proj <= 1e-5 * (abs(e0) + abs(e1) + abs(e2))) {
+    // seen edge-on from near the light plane the terms cancel to O(h), which f32 cannot keep:
+    // Ω·mean(cos θ_in) there (Ω is O(h) itself)
+    if (edge_sum_lost(e0 + e1 + e2, abs(e0) + abs(e1) + abs(e2), max(cq.c, max(cn.c, cb.c)))) {
         proj = omega * (cq.k + cn.k + cb.k) / 3.0;
     }
     return proj * (cq.i + cn.i + cb.i) * a_inv / cs;

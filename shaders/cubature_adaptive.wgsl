@@ -29,8 +29,6 @@ const CA_SPLIT: f32 = 0.1;
 const CA_REL_TOL: f32 = 0.03;
 const CA_SPAN: f32 = 0.35;
 const CA_SMALL_CHORD: f32 = 0.02;
-const CA_CANCEL: f32 = 1e-5;
-const CA_EDGE_ON: f32 = 1e-4;
 const CA_LINEAR_SPREAD: f32 = 0.05;
 const CA_LINEAR_MIN_COS: f32 = 0.05;
 const CA_MAX_TRIS: u32 = 64u;
@@ -93,10 +91,9 @@ fn ca_finish(t0: CaTri, n: vec3f) -> CaTri {
     var t = t0;
     let thmax = max(t.th.x, max(t.th.y, t.th.z));
     var psa = 0.5 * abs(t.t.x + t.t.y + t.t.z);
-    // Ω·mean(cos θ_in) also where the triangle is seen edge-on (every |cos θ_out| ≤ 1e-4) and its edge
-    // sum has cancelled to ≤ 1e-5 of its terms (terms O(θ), sum O(θ·h/r); cubature_adaptive::EDGE_CANCEL)
-    let edge_on = max(t.w.x, max(t.w.y, t.w.z)) <= CA_EDGE_ON && psa <= CA_CANCEL * (abs(t.t.x) + abs(t.t.y) + abs(t.t.z));
-    if (thmax < CA_SMALL_CHORD || edge_on) {
+    // Ω·mean(cos θ_in) also where the triangle is seen edge-on and its edge sum is lost to f32
+    let lost = edge_sum_lost(t.t.x + t.t.y + t.t.z, abs(t.t.x) + abs(t.t.y) + abs(t.t.z), max(t.w.x, max(t.w.y, t.w.z)));
+    if (thmax < CA_SMALL_CHORD || lost) {
         let k = max(dot(n, t.ua), 0.0) + max(dot(n, t.ub), 0.0) + max(dot(n, t.uc), 0.0);
         psa = solid_angle(t.ua, t.ub, t.uc) * k / 3.0;
     }

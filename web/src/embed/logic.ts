@@ -139,10 +139,17 @@ export function mountingZ(height: number | null, size: Vec3): number {
  */
 export function parseAngleAttr(name: string, v: string | null): number {
   if (v === null || v.trim() === '') return 0;
-  const m = /^(-?[\d.]+(?:e-?\d+)?)(deg|rad)?$/.exec(v.trim());
-  const a = m ? Number(m[1]) : NaN;
+  const a = angleDeg(v.trim());
   if (!Number.isFinite(a)) throw new Error(`${name}="${v}": not an angle (like 30 or 30deg)`);
-  return m?.[2] === 'rad' ? (a * 180) / Math.PI : a;
+  return a;
+}
+
+/** One angle token in degrees: "30", "30deg", "0.5rad"; NaN when it is none (or not finite). */
+function angleDeg(tok: string): number {
+  const m = /^(-?[\d.]+(?:e-?\d+)?)(deg|rad)?$/.exec(tok);
+  const v = m ? Number(m[1]) : NaN;
+  if (!Number.isFinite(v)) return NaN;
+  return m?.[2] === 'rad' ? (v * 180) / Math.PI : v;
 }
 
 export interface OrbitSpec { yawDeg: number | null; pitchDeg: number | null; distance: number | null }
@@ -150,11 +157,9 @@ export interface OrbitSpec { yawDeg: number | null; pitchDeg: number | null; dis
 /** One angle token: "30deg", "30", "0.5rad", "auto". */
 function angle(tok: string, name: string): number | null {
   if (tok === 'auto') return null;
-  const m = /^(-?[\d.]+(?:e-?\d+)?)(deg|rad)?$/.exec(tok);
-  if (!m) throw new Error(`camera-orbit: ${name} "${tok}" is not an angle (like 30deg)`);
-  const v = Number(m[1]);
+  const v = angleDeg(tok);
   if (!Number.isFinite(v)) throw new Error(`camera-orbit: ${name} "${tok}" is not an angle (like 30deg)`);
-  return m[2] === 'rad' ? (v * 180) / Math.PI : v;
+  return v;
 }
 
 /**
