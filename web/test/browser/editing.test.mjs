@@ -191,6 +191,26 @@ test('tilt aims the selected luminaire towards its C0: the scene, the light on t
   const msg = await page.evaluate(() => { try { window.polylight.app().aimLuminaire(0, 0, NaN); return null; } catch (e) { return String(e.message ?? e); } });
   assert.match(msg ?? '', /^luminaires\[0\]: tilt NaN° is not a finite number/);
   assert.equal(await page.evaluate(() => window.polylight.app().sceneJson()), before);
+  // an explicit polygon turns with the aim, rigidly about the luminous centre, into the new plane
+  const withPoly = JSON.parse(before);
+  const [px, py, pz] = withPoly.luminaires[0].position;
+  Object.assign(withPoly.luminaires[0], { nadir: [0, 0, -1], c0: [1, 0, 0], polygon: [[px - 0.3, py - 0.1, pz], [px + 0.3, py - 0.1, pz], [px + 0.2, py + 0.1, pz], [px - 0.2, py + 0.1, pz]] });
+  const turned = await page.evaluate((json) => {
+    const app = window.polylight.app();
+    app.setScene(json);
+    app.aimLuminaire(0, 30, 45);
+    return JSON.parse(app.sceneJson()).luminaires[0];
+  }, JSON.stringify(withPoly));
+  const sub = (a, b) => a.map((v, k) => v - b[k]);
+  const dot = (a, b) => a.reduce((t, v, k) => t + v * b[k], 0);
+  withPoly.luminaires[0].polygon.forEach((q, k) => {
+    const d0 = sub(q, withPoly.luminaires[0].position);
+    const d1 = sub(turned.polygon[k], turned.position);
+    assert.ok(Math.abs(dot(d1, turned.nadir)) < 1e-9, `vertex ${k} off the new plane`);
+    assert.ok(Math.abs(Math.hypot(...d1) - Math.hypot(...d0)) < 1e-9, `vertex ${k} moved`);
+    // its coordinates along C0 and C90 are kept
+    assert.ok(Math.abs(dot(d1, turned.c0) - d0[0]) < 1e-9, `vertex ${k} along C0`);
+  });
   assert.deepEqual(errors, []);
   await context.close();
 });
