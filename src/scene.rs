@@ -198,7 +198,7 @@ pub(crate) fn parse_aim(o: &Map<String, Value>, field: &str) -> Result<Option<(D
     let Some(v) = o.get("aim") else { return Ok(None) };
     let f = join(field, "aim");
     if let Some(k) = ["nadir", "c0"].into_iter().find(|k| o.contains_key(*k)) {
-        return Err(err(&f, format!("give either aim or {k} (and c0 / nadir), not both")));
+        return Err(err(&f, format!("give either aim or nadir and c0, not both ({k} is given too)")));
     }
     let a = v.as_array().filter(|a| a.len() == 2).ok_or_else(|| err(&f, "expected [rotation_deg, tilt_deg]: 2 finite numbers"))?;
     let r = get_num(&a[0], &format!("{f}[0]"))?;

@@ -201,5 +201,5 @@ fn aim_poses_a_luminaire_instead_of_nadir_and_c0() {
     let mut v = base();
     v["luminaires"][1]["aim"] = serde_json::json!([0, 10]);
     let e = load(&v).err().expect("aim with nadir accepted");
-    assert!(e.contains("luminaires[1].aim: give either aim or nadir"), "{e}");
+    assert!(e.contains("luminaires[1].aim: give either aim or nadir and c0, not both (nadir is given too)"), "{e}");
 }

@@ -205,5 +205,5 @@ fn aim_is_the_pose_it_stands_for() {
     assert_eq!(out[0]["illuminance_lx"], out[1]["illuminance_lx"]);
     assert_ne!(out[0]["illuminance_lx"]["cubature"], out[2]["illuminance_lx"]["cubature"], "the aim changed nothing");
     let e = out[3]["error"].as_str().unwrap_or_default();
-    assert!(e.contains("luminaire.aim: give either aim or c0"), "{e}");
+    assert!(e.contains("luminaire.aim: give either aim or nadir and c0, not both (c0 is given too)"), "{e}");
 }
