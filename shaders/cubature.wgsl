@@ -54,10 +54,11 @@ fn cub_triangle(qy: Query, m: u32, t: u32, cq: CubCorner, cn: CubCorner, cb: Cub
     let e0 = lambert_edge(cq.v, cn.v, qy.n);
     let e1 = lambert_edge(cn.v, cb.v, qy.n);
     let e2 = lambert_edge(cb.v, cq.v, qy.n);
-    var proj = 0.5 * abs(e0 + e1 + e2);
+    let sum = e0 + e1 + e2;
+    var proj = 0.5 * abs(sum);
     // seen edge-on from near the light plane the terms cancel to O(h), which f32 cannot keep:
     // Ω·mean(cos θ_in) there (Ω is O(h) itself)
-    if (edge_sum_lost(e0 + e1 + e2, abs(e0) + abs(e1) + abs(e2), max(cq.c, max(cn.c, cb.c)))) {
+    if (edge_sum_lost(sum, abs(e0) + abs(e1) + abs(e2), max(cq.c, max(cn.c, cb.c)))) {
         proj = omega * (cq.k + cn.k + cb.k) / 3.0;
     }
     return proj * (cq.i + cn.i + cb.i) * a_inv / cs;

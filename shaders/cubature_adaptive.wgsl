@@ -90,9 +90,10 @@ fn ca_edge(a: vec3f, b: vec3f, n: vec3f) -> vec2f {
 fn ca_finish(t0: CaTri, n: vec3f) -> CaTri {
     var t = t0;
     let thmax = max(t.th.x, max(t.th.y, t.th.z));
-    var psa = 0.5 * abs(t.t.x + t.t.y + t.t.z);
+    let sum = t.t.x + t.t.y + t.t.z;
+    var psa = 0.5 * abs(sum);
     // Ω·mean(cos θ_in) also where the triangle is seen edge-on and its edge sum is lost to f32
-    let lost = edge_sum_lost(t.t.x + t.t.y + t.t.z, abs(t.t.x) + abs(t.t.y) + abs(t.t.z), max(t.w.x, max(t.w.y, t.w.z)));
+    let lost = edge_sum_lost(sum, abs(t.t.x) + abs(t.t.y) + abs(t.t.z), max(t.w.x, max(t.w.y, t.w.z)));
     if (thmax < CA_SMALL_CHORD || lost) {
         let k = max(dot(n, t.ua), 0.0) + max(dot(n, t.ub), 0.0) + max(dot(n, t.uc), 0.0);
         psa = solid_angle(t.ua, t.ub, t.uc) * k / 3.0;

@@ -43,6 +43,11 @@ fn js_err(e: impl std::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
 
+/// The error for luminaire index `i` of a scene with `n` luminaires.
+fn no_such_luminaire(i: usize, n: usize) -> JsError {
+    js_err(format!("luminaires[{i}]: no such luminaire (there are {n})"))
+}
+
 /// Parses `bytes` and returns `polylight info --json` for it, without keeping it.
 /// The error names the file: `"NAME: line L: message"`.
 #[wasm_bindgen(js_name = photometryInfo)]
@@ -394,7 +399,7 @@ impl App {
     #[wasm_bindgen(js_name = luminaireAim)]
     pub fn luminaire_aim(&self, i: usize) -> Result<Vec<f64>, JsError> {
         let n = self.scene.luminaires.len();
-        let l = self.scene.luminaires.get(i).ok_or_else(|| js_err(format!("luminaires[{i}]: no such luminaire (there are {n})")))?;
+        let l = self.scene.luminaires.get(i).ok_or_else(|| no_such_luminaire(i, n))?;
         let (r, t) = crate::luminaire::aim_of(l.luminaire.nadir, l.luminaire.c0);
         Ok(vec![r, t])
     }
@@ -405,7 +410,7 @@ impl App {
         let mut v = self.scene.to_json();
         let lums = v["luminaires"].as_array_mut().ok_or_else(|| js_err("scene has no luminaire list"))?;
         if i >= lums.len() {
-            return Err(js_err(format!("luminaires[{i}]: no such luminaire (there are {})", lums.len())));
+            return Err(no_such_luminaire(i, lums.len()));
         }
         lums.remove(i);
         self.replace_scene(v).map_err(js_err)
@@ -943,7 +948,7 @@ impl App {
         let mut v = self.scene.to_json();
         let lums = v["luminaires"].as_array_mut().ok_or_else(|| js_err("scene has no luminaire list"))?;
         let n = lums.len();
-        let l = lums.get_mut(i).ok_or_else(|| js_err(format!("luminaires[{i}]: no such luminaire (there are {n})")))?;
+        let l = lums.get_mut(i).ok_or_else(|| no_such_luminaire(i, n))?;
         f(l);
         self.replace_scene(v).map_err(js_err)
     }

@@ -21,9 +21,10 @@
 //!      interior spans the half-hemisphere in front of the normal). So dot-out is exact for a Lambertian
 //!      luminaire (I ∝ cos θ_out makes ΣI/Σc exact) at any distance, and its near-field error comes only
 //!      from the intensity varying over a triangle (a narrow beam seen from close by). The WGSL twin
-//!      takes P_T = Ω_T·mean(kᵢ) where the edge sum has cancelled to ≤
-//!      [`super::cubature_adaptive::EDGE_CANCEL`] of its terms (a triangle seen edge-on from near the
-//!      light plane), which f32 cannot resolve (as `cubature-adaptive`'s twin does).
+//!      takes P_T = Ω_T·mean(kᵢ) for a triangle seen edge-on from near the light plane (every cᵢ ≤
+//!      [`super::cubature_adaptive::EDGE_ON_COS`]) whose edge sum has cancelled to ≤
+//!      [`super::cubature_adaptive::EDGE_CANCEL`] of its terms, which f32 cannot resolve (as
+//!      `cubature-adaptive`'s twin does).
 //! 5. E = Σ_T E_T.
 //!
 //! Exact in the limit of small triangles (far field); errors come from the luminance varying over a

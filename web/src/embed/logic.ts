@@ -145,7 +145,7 @@ export function parseAngleAttr(name: string, v: string | null): number {
 }
 
 /** One angle token in degrees: "30", "30deg", "0.5rad"; NaN when it is none (or not finite). */
-function angleDeg(tok: string): number {
+export function angleDeg(tok: string): number {
   const m = /^(-?[\d.]+(?:e-?\d+)?)(deg|rad)?$/.exec(tok);
   const v = m ? Number(m[1]) : NaN;
   if (!Number.isFinite(v)) return NaN;

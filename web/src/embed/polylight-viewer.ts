@@ -8,7 +8,7 @@ import {
   polarSamplesOf, photometryInfo, colormapStops, aimedPose, softwareAdapter, type Drawable,
 } from './runtime.ts';
 import {
-  ROOMS, isPreset, roomFromScene, parseNumberAttr, parseCountAttr, parseAngleAttr, parseSpacing, layout, mountingZ, parseOrbit,
+  ROOMS, isPreset, roomFromScene, parseNumberAttr, parseCountAttr, parseAngleAttr, angleDeg, parseSpacing, layout, mountingZ, parseOrbit,
   resolveOrbit, cameraFor, autoExposure, parseView, parseInteraction, parseLoading, formatOrbit, maxInside, type Room, type Vec3,
 } from './logic.ts';
 import { CSS } from './style.ts';
@@ -742,12 +742,8 @@ if (!customElements.get('polylight-viewer')) customElements.define('polylight-vi
 // (the package's types, with the HTMLElementTagNameMap entry, are web/embed/polylight-viewer.d.ts,
 // checked against this class by web/test/unit/embed-types.check.ts)
 
-/** An angle attribute in degrees (`parseAngleAttr`), or null where it is absent or not an angle. */
+/** An angle attribute in degrees (`angleDeg`), or null where it is absent or not an angle. */
 function angleOrNull(v: string | null): number | null {
-  if (v === null || v.trim() === '') return null;
-  try {
-    return parseAngleAttr('', v);
-  } catch {
-    return null;
-  }
+  const a = v === null ? NaN : angleDeg(v.trim());
+  return Number.isFinite(a) ? a : null;
 }
