@@ -307,3 +307,104 @@ export function nextLevel(
   const [w, h] = levelSize(full, level - 1);
   return msPerPixel * w * h <= refineMs ? jump : -1;
 }
+
+/**
+ * The part of a scene JSON that an edit changes: everything but the camera, the method and the
+ * exposure (looking around and choosing how to shade are not edits, so undo never reverts them).
+ * Not JSON: the text itself.
+ */
+export function editKey(sceneJson: string): string {
+  try {
+    const v = JSON.parse(sceneJson) as Record<string, unknown>;
+    if (v && typeof v === 'object' && !Array.isArray(v)) {
+      delete v.camera;
+      delete v.method;
+      delete v.exposure;
+    }
+    return JSON.stringify(v);
+  } catch {
+    return sceneJson;
+  }
+}
+
+/**
+ * `snapshot`'s edits with `current`'s camera, method and exposure: what an undo or redo loads
+ * (the view stays as the user left it).
+ */
+export function withViewOf(snapshot: string, current: string): string {
+  const s = JSON.parse(snapshot) as Record<string, unknown>;
+  const c = JSON.parse(current) as Record<string, unknown>;
+  for (const k of ['camera', 'method', 'exposure']) {
+    if (k in c) s[k] = c[k];
+    else delete s[k];
+  }
+  return JSON.stringify(s);
+}
+
+/**
+ * Undo and redo of the scene's edits: a list of scene JSON snapshots, one per edit (states whose
+ * `editKey` differs), at most `limit` steps back. `record` after each change (a drag records once,
+ * when it ends); `undo` / `redo` give the snapshot to load, or null when there is none.
+ */
+export class EditHistory {
+  private back: string[] = [];
+  private ahead: string[] = [];
+  private current: string | null = null;
+  constructor(private readonly limit = 100) {}
+
+  /** Starts over at `sceneJson` (a scene loaded, not edited). */
+  reset(sceneJson: string): void {
+    this.back = [];
+    this.ahead = [];
+    this.current = sceneJson;
+  }
+
+  /** The scene after a change: a new step when its edits differ from the current state's (the redo
+   * list is then dropped); true when it was one. */
+  record(sceneJson: string): boolean {
+    if (this.current === null) {
+      this.current = sceneJson;
+      return false;
+    }
+    if (editKey(sceneJson) === editKey(this.current)) {
+      this.current = sceneJson;
+      return false;
+    }
+    this.back.push(this.current);
+    if (this.back.length > this.limit) this.back.shift();
+    this.ahead = [];
+    this.current = sceneJson;
+    return true;
+  }
+
+  /** The state before the current one (the current one goes onto the redo list), or null. */
+  undo(): string | null {
+    const prev = this.back.pop();
+    if (prev === undefined || this.current === null) return null;
+    this.ahead.push(this.current);
+    this.current = prev;
+    return prev;
+  }
+
+  /** The state an undo left, or null. */
+  redo(): string | null {
+    const next = this.ahead.pop();
+    if (next === undefined || this.current === null) return null;
+    this.back.push(this.current);
+    this.current = next;
+    return next;
+  }
+
+  /** The current state as loaded (the scene's own JSON after an undo or redo), without a new step. */
+  settle(sceneJson: string): void {
+    this.current = sceneJson;
+  }
+
+  canUndo(): boolean {
+    return this.back.length > 0;
+  }
+
+  canRedo(): boolean {
+    return this.ahead.length > 0;
+  }
+}

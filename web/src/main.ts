@@ -4,7 +4,7 @@ import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
   isPhotometryFile, isGlossyMethod, splitMethod, joinMethod, methodParam, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel, dropPositions,
-  formatFrameError, type FrameError, type Orbit,
+  formatFrameError, EditHistory, withViewOf, type FrameError, type Orbit,
 } from './logic.ts';
 import * as store from './store.ts';
 
@@ -301,7 +301,9 @@ canvas.addEventListener('pointermove', (e) => {
 canvas.addEventListener('pointerup', (e) => {
   if (!app || !drag) return;
   const wasClick = !drag.moved && drag.mode !== 'move';
+  const moved = drag.mode === 'move' && drag.moved;
   drag = null;
+  if (moved) recordEdit();
   if (wasClick && selectedLib && e.button === 0) {
     const hit = pickAt(e.clientX, e.clientY);
     // place on the ceiling above the clicked point (in plan view any surface point below works)
@@ -350,6 +352,8 @@ $<HTMLInputElement>('file-input').addEventListener('change', (e) => {
 function changed(): void {
   dirty = true;
   restart = true;
+  // a luminaire being dragged records one step when the drag ends (pointerup)
+  if (drag?.mode !== 'move') recordEdit();
   scheduleSave();
   if (wpResult) {
     // the work plane follows the scene (recomputed on idle, at most every 300 ms)
@@ -358,6 +362,36 @@ function changed(): void {
   }
 }
 let wpTimer = 0;
+
+// ---------- undo / redo ----------
+// The scene's edits (luminaires, room, materials, desks), not the camera, the method or the exposure
+// (logic.ts, `editKey`): Ctrl+Z (⌘Z) and Ctrl+Shift+Z or Ctrl+Y, or the buttons.
+const edits = new EditHistory(100);
+function recordEdit(): void {
+  if (app) edits.record(app.sceneJson());
+  syncUndoButtons();
+}
+function syncUndoButtons(): void {
+  $<HTMLButtonElement>('undo').disabled = !edits.canUndo();
+  $<HTMLButtonElement>('redo').disabled = !edits.canRedo();
+}
+function stepEdit(redo: boolean): void {
+  if (!app) return;
+  const snap = redo ? edits.redo() : edits.undo();
+  if (snap === null) return;
+  try {
+    app.setScene(withViewOf(snap, app.sceneJson()));
+  } catch (e) {
+    showAlert(`cannot ${redo ? 'redo' : 'undo'}: ${errText(e)}`);
+  }
+  edits.settle(app.sceneJson());
+  if (selectedLum >= app.luminaireCount()) selectedLum = -1;
+  clearAlert();
+  syncRoomInputs();
+  syncSelection();
+  changed();
+}
+
 let saveTimer = 0;
 function scheduleSave(): void {
   clearTimeout(saveTimer);
@@ -536,7 +570,19 @@ function wireControls(): void {
   $('delete').addEventListener('click', del);
   document.addEventListener('keydown', (e) => {
     if ((e.key === 'Delete' || e.key === 'Backspace') && document.activeElement === canvas) del();
+    // undo / redo, except in a text field (whose own undo the browser keeps)
+    const t = e.target as HTMLElement | null;
+    const typing = (t instanceof HTMLInputElement && t.type !== 'checkbox' && t.type !== 'range') || t instanceof HTMLTextAreaElement;
+    if ((e.ctrlKey || e.metaKey) && !e.altKey && !typing) {
+      const k = e.key.toLowerCase();
+      if (k === 'z' || k === 'y') {
+        e.preventDefault();
+        stepEdit(k === 'y' || e.shiftKey);
+      }
+    }
   });
+  $('undo').addEventListener('click', () => stepEdit(false));
+  $('redo').addEventListener('click', () => stepEdit(true));
   $('array').addEventListener('click', () => {
     const name = selectedLib ?? [...library.keys()][0];
     if (!name) return;
@@ -1080,6 +1126,8 @@ async function start(): Promise<void> {
   syncRoomInputs();
   renderLibrary();
   wireControls();
+  edits.reset(app.sceneJson());
+  syncUndoButtons();
   dirty = true;
   hooks.ready = true;
   mark('scene');

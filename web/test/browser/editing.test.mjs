@@ -270,6 +270,86 @@ test('rotate C0, mounting height (suspended, recessed, typed) and delete act on 
   await context.close();
 });
 
+test('undo and redo step back and forth through the edits (a drag is one step), never through the camera or the method', async () => {
+  const { page, context, errors } = await openApp(env);
+  await planView(page);
+  // (positions and directions to 1e-12: serde_json's default float parsing may round a reloaded
+  // number 1 ulp away, and its exact mode costs the wasm 10 kB gzip)
+  const r12 = (v) => v.map((x) => Math.round(x * 1e12) / 1e12);
+  const lums = async () => (await sceneOf(page)).luminaires.map((l) => ({ p: r12(l.position), c0: r12(l.c0) }));
+  const s0 = await sceneOf(page);
+  const l0 = await lums();
+  assert.ok(await page.isDisabled('#undo') && await page.isDisabled('#redo'), 'nothing to undo after loading');
+  const img0 = await canvasPixels(page);
+  // 1: drag luminaire 0 (many moves, one step)
+  const from = await selectInPlan(page, 0);
+  const to = await seen(page, [1.0, 0.9, 0]);
+  await page.mouse.move(from[0], from[1]);
+  await page.mouse.down();
+  await page.mouse.move(to[0], to[1], { steps: 6 });
+  await page.mouse.up();
+  await settle(page);
+  const l1 = await lums();
+  assert.notDeepEqual(l1[0].p, l0[0].p, 'the drag moved nothing');
+  // 2: rotate it; 3: delete it
+  await setInput(page, 'rotation', 90);
+  await settle(page);
+  const l2 = await lums();
+  assert.notDeepEqual(l2[0].c0, l1[0].c0);
+  await page.click('#delete');
+  await settle(page);
+  const l3 = await lums();
+  assert.equal(l3.length, l0.length - 1);
+  // choosing a method is not an edit: undo keeps it
+  await page.selectOption('#method', 'point');
+  await settle(page);
+  assert.ok(!(await page.isDisabled('#undo')));
+  // Ctrl+Z on the canvas, then the button
+  await page.focus('#viewport');
+  await page.keyboard.press('Control+z');
+  await settle(page);
+  assert.deepEqual(await lums(), l2, 'undo of the delete');
+  await page.click('#undo');
+  await settle(page);
+  assert.deepEqual(await lums(), l1, 'undo of the rotation');
+  await page.click('#undo');
+  await settle(page);
+  assert.deepEqual(await lums(), l0, 'undo of the drag: one step back to the start');
+  assert.ok(await page.isDisabled('#undo'), 'undo past the loaded scene');
+  const s = await sceneOf(page);
+  assert.equal(s.method, 'point', 'undo reverted the method');
+  assert.deepEqual(s.camera, s0.camera, 'the plan camera moved');
+  assert.deepEqual(s.room, s0.room);
+  // the picture is the first one's again (point now: compare with point's own first frame)
+  await page.selectOption('#method', s0.method);
+  await settle(page);
+  const img = await canvasPixels(page);
+  assert.ok(meanAbsDiff(img, img0) < 0.5, `the picture after undoing everything differs by ${meanAbsDiff(img, img0).toFixed(2)}`);
+  // redo: Ctrl+Shift+Z, Ctrl+Y
+  await page.focus('#viewport');
+  await page.keyboard.press('Control+Shift+z');
+  await settle(page);
+  assert.deepEqual(await lums(), l1);
+  await page.keyboard.press('Control+y');
+  await settle(page);
+  assert.deepEqual(await lums(), l2);
+  // a new edit drops what was ahead
+  await page.click('#undo');
+  await settle(page);
+  await page.click('#array');
+  await settle(page);
+  assert.ok((await lums()).length > l1.length);
+  assert.ok(await page.isDisabled('#redo'), 'redo after a new edit');
+  await page.click('#undo');
+  await settle(page);
+  assert.deepEqual(await lums(), l1, 'the array tool is one step');
+  // the undone state is what is saved and linked
+  await page.waitForFunction(() => location.hash.length > 1);
+  await page.waitForFunction((n) => JSON.parse(window.polylight.app().sceneJson()).luminaires.length === n, l1.length);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('the array tool fills the room with rows × columns of the selected luminaire', async () => {
   const { page, context, errors } = await openApp(env);
   await settle(page);

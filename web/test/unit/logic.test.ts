@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import {
   isPhotometryFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions,
-  formatPercent, formatFrameError, splitMethod, joinMethod, methodParam,
+  formatPercent, formatFrameError, splitMethod, joinMethod, methodParam, EditHistory, editKey, withViewOf,
 } from '../../src/logic.ts';
 
 test('relative errors read as percentages', () => {
@@ -198,4 +198,46 @@ test('a method family and its parameter', () => {
   }
   assert.equal(methodParam('point'), null);
   assert.equal(methodParam('auto')?.label, 'tolerance %');
+});
+
+test('undo and redo step through the edits, never through the camera, the method or the exposure', () => {
+  const sc = (x: number, cam = 0, method = 'cubature') => JSON.stringify({
+    room: { size: [6, 4, 2.8] }, luminaires: [{ photometry: 'a.ldt', position: [x, 1, 2.7] }],
+    camera: { position: [cam, 0, 1] }, method, exposure: 0.02,
+  });
+  assert.equal(editKey(sc(1, 0)), editKey(sc(1, 5, 'auto')));
+  assert.notEqual(editKey(sc(1)), editKey(sc(2)));
+  assert.equal(editKey('not json'), 'not json');
+  const h = new EditHistory(3);
+  assert.equal(h.undo(), null);
+  h.reset(sc(1));
+  assert.ok(!h.canUndo() && !h.canRedo());
+  // looking around is no step; an edit is
+  assert.equal(h.record(sc(1, 7, 'auto')), false);
+  assert.ok(!h.canUndo());
+  assert.equal(h.record(sc(2)), true);
+  assert.equal(h.record(sc(3)), true);
+  assert.equal(h.undo(), sc(2));
+  assert.equal(h.undo(), sc(1, 7, 'auto'));
+  assert.ok(!h.canUndo() && h.canRedo());
+  assert.equal(h.undo(), null);
+  assert.equal(h.redo(), sc(2));
+  assert.equal(h.redo(), sc(3));
+  assert.equal(h.redo(), null);
+  // a new edit after an undo drops what was ahead
+  h.undo();
+  assert.equal(h.record(sc(4)), true);
+  assert.ok(!h.canRedo());
+  assert.equal(h.undo(), sc(2));
+  // at most `limit` steps back
+  h.reset(sc(0));
+  for (let x = 1; x <= 5; x++) h.record(sc(x));
+  const back: string[] = [];
+  for (let s = h.undo(); s !== null; s = h.undo()) back.push(s);
+  assert.deepEqual(back, [sc(4), sc(3), sc(2)]);
+  // what an undo loads keeps the current view
+  const loaded = JSON.parse(withViewOf(sc(1, 0, 'cubature'), sc(2, 9, 'auto:10')));
+  assert.deepEqual(loaded.luminaires[0].position, [1, 1, 2.7]);
+  assert.deepEqual(loaded.camera, { position: [9, 0, 1] });
+  assert.equal(loaded.method, 'auto:10');
 });
