@@ -404,6 +404,16 @@ impl App {
         Ok(vec![r, t])
     }
 
+    /// Sets luminaire `i`'s dimming: the factor on its intensities (1 as the file says, 0 off; the
+    /// scene's `dimming`, a finite number ≥ 0). A bad value is one error naming it; nothing changes.
+    #[wasm_bindgen(js_name = dimLuminaire)]
+    pub fn dim_luminaire(&mut self, i: usize, dimming: f64) -> Result<(), JsError> {
+        if !(dimming.is_finite() && dimming >= 0.0) {
+            return Err(js_err(format!("luminaires[{i}].dimming: {dimming} is not a dimming factor (a finite number ≥ 0)")));
+        }
+        self.edit_luminaire(i, |l| l["dimming"] = json!(dimming))
+    }
+
     /// Removes luminaire `i`.
     #[wasm_bindgen(js_name = removeLuminaire)]
     pub fn remove_luminaire(&mut self, i: usize) -> Result<(), JsError> {

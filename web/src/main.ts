@@ -21,7 +21,7 @@ interface SceneJson {
     materials?: { floor?: Gloss; walls?: Gloss; ceiling?: Gloss };
   };
   boxes?: ({ min: [number, number, number]; max: [number, number, number]; reflectance: number } & Gloss)[];
-  luminaires: { photometry: string; position: [number, number, number]; c0: [number, number, number] }[];
+  luminaires: { photometry: string; position: [number, number, number]; c0: [number, number, number]; dimming?: number }[];
   camera: { position: [number, number, number]; target: [number, number, number]; up: [number, number, number]; fov_y_deg: number };
   method: string; exposure: number;
 }
@@ -422,6 +422,7 @@ function syncSelection(): void {
   $('selected-name').textContent = l ? `selected: #${selectedLum} ${l.photometry}` : 'no luminaire selected';
   if (l) {
     $<HTMLInputElement>('height').value = l.position[2].toFixed(3);
+    $<HTMLInputElement>('dimming').value = String(Math.round((l.dimming ?? 1) * 1e5) / 1e3);
     // rotation of C0 from +X (counter-clockwise seen from above) and tilt towards C0 (docs/conventions.md, Aiming)
     const [rot, tilt] = app!.luminaireAim(selectedLum);
     $<HTMLInputElement>('rotation').value = String(Math.round((rot ?? 0) * 1000) / 1000);
@@ -550,6 +551,20 @@ function wireControls(): void {
       changed();
     } catch (err) {
       showAlert(errText(err));
+    }
+  });
+  // dimming in % of the file's intensities (App.dimLuminaire takes the factor)
+  $<HTMLInputElement>('dimming').addEventListener('change', () => {
+    if (selectedLum < 0) return;
+    try {
+      const pct = numField('dimming', 'dimming');
+      if (!(pct >= 0 && pct <= 100)) throw new Error(`dimming: ${pct} % is not within 0 to 100 %`);
+      app!.dimLuminaire(selectedLum, pct / 100);
+      clearAlert();
+      changed();
+    } catch (err) {
+      showAlert(errText(err));
+      syncSelection();
     }
   });
   $<HTMLSelectElement>('mounting').addEventListener('change', () => {

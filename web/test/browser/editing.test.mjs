@@ -270,6 +270,52 @@ test('rotate C0, mounting height (suspended, recessed, typed) and delete act on 
   await context.close();
 });
 
+test('dimming the selected luminaire scales its share of the light; a bad value is refused; undo restores it', async () => {
+  const { page, context, errors } = await openApp(env);
+  await planView(page);
+  const s0 = await sceneOf(page);
+  await selectInPlan(page, 0);
+  assert.equal(await page.inputValue('#dimming'), '100');
+  const l0 = s0.luminaires[0];
+  const under = [l0.position[0] - 0.6, l0.position[1] - 0.7, 0];
+  const e0 = await luxAt(page, under);
+  await setInput(page, 'dimming', 40);
+  await settle(page);
+  const s1 = await sceneOf(page);
+  assert.equal(s1.luminaires[0].dimming, 0.4);
+  for (let i = 1; i < s0.luminaires.length; i++) assert.deepEqual(s1.luminaires[i], s0.luminaires[i]);
+  const e1 = await luxAt(page, under);
+  // the GPU's lux there: the others' as before plus 0.4 × its own (polylight shade with the dimmed scene)
+  const own = shadeSum({ luminaires: [{ ...l0, dimming: 1 }] }, e1.point, e1.normal, s1.method);
+  const cpu = shadeSum(s1, e1.point, e1.normal, s1.method);
+  console.log(`dimming 40 %: floor ${e0.lux.toFixed(1)} → ${e1.lux.toFixed(1)} lx (its own share at 100 %: ${own.toFixed(1)} lx; polylight shade ${cpu.toFixed(1)} lx)`);
+  assert.ok(Math.abs(e1.lux - cpu) / cpu < 0.01, `GPU ${e1.lux} vs polylight shade ${cpu}`);
+  assert.ok(Math.abs(e0.lux - e1.lux - 0.6 * own) / (0.6 * own) < 0.02, `the drop ${e0.lux - e1.lux} is not 0.6 × its share ${own}`);
+  // the field shows it again after selecting another luminaire and this one
+  await selectInPlan(page, 2);
+  assert.equal(await page.inputValue('#dimming'), String((s0.luminaires[2].dimming ?? 1) * 100));
+  await selectInPlan(page, 0);
+  assert.equal(await page.inputValue('#dimming'), '40');
+  // out of range or not a number: one alert, nothing changes, the field shows the value again
+  for (const bad of [150, -5]) {
+    await setInput(page, 'dimming', bad);
+    await page.locator('[role=alert]').waitFor({ state: 'visible' });
+    assert.match(await page.locator('[role=alert]').textContent(), new RegExp(`^dimming: ${bad} % is not within 0 to 100 %`));
+    assert.equal((await sceneOf(page)).luminaires[0].dimming, 0.4);
+    assert.equal(await page.inputValue('#dimming'), '40');
+  }
+  const msg = await page.evaluate(() => { try { window.polylight.app().dimLuminaire(0, NaN); return null; } catch (e) { return String(e.message ?? e); } });
+  assert.match(msg ?? '', /^luminaires\[0\]\.dimming: NaN is not a dimming factor/);
+  assert.equal((await sceneOf(page)).luminaires[0].dimming, 0.4);
+  // undo brings the full light back
+  await page.click('#undo');
+  await settle(page);
+  assert.equal((await sceneOf(page)).luminaires[0].dimming, 1);
+  assert.ok(Math.abs((await luxAt(page, under)).lux - e0.lux) / e0.lux < 1e-3);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('undo and redo step back and forth through the edits (a drag is one step), never through the camera or the method', async () => {
   const { page, context, errors } = await openApp(env);
   await planView(page);
