@@ -6,6 +6,11 @@ export function isPhotometryFile(name: string): boolean {
   return /\.(ldt|ies)$/i.test(name.trim());
 }
 
+/** A scene file by its name: `.json` (the page's *scene JSON*, the format `polylight render` reads). */
+export function isSceneFile(name: string): boolean {
+  return /\.json$/i.test(name.trim());
+}
+
 /** Orbit camera: yaw/pitch in degrees around a target, distance in metres (Z up, docs/conventions.md). */
 export interface Orbit {
   target: [number, number, number];

@@ -2,7 +2,7 @@
 // No light is computed here; see src/web.rs for the API and docs/conventions.md for the frame.
 import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
-  isPhotometryFile, isGlossyMethod, splitMethod, joinMethod, methodParam, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
+  isPhotometryFile, isSceneFile, isGlossyMethod, splitMethod, joinMethod, methodParam, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel, dropPositions,
   formatFrameError, EditHistory, withViewOf, type FrameError, type Orbit,
 } from './logic.ts';
@@ -163,11 +163,16 @@ async function addFiles(files: File[], at: { x: number; y: number } | null): Pro
   // every bad file's message, one per line, in the one alert (a good file after it does not hide it)
   const errors: string[] = [];
   clearAlert();
+  // a scene file (the page's *scene JSON*, or one `polylight render` reads) loads the scene; the
+  // photometric files beside it join the library without being placed (the scene places them)
+  const scenes = files.filter((f) => isSceneFile(f.name));
   for (const f of files) {
+    if (scenes.includes(f)) continue;
     const bytes = new Uint8Array(await f.arrayBuffer());
     const name = addToLibrary(f.name, bytes, false, errors);
     if (!name) continue;
     selectedLib = name;
+    if (scenes.length > 0) continue;
     if (!spots) {
       // the drop point (the room's centre without one); several files: a block around it (logic.ts)
       const s = scene();
@@ -183,8 +188,31 @@ async function addFiles(files: File[], at: { x: number; y: number } | null): Pro
     place(name, x, y);
     k++;
   }
+  if (scenes.length > 1) {
+    errors.push(`${scenes.map((f) => f.name).join(', ')}: one scene file at a time (none of them loaded)`);
+  } else if (scenes[0]) {
+    await loadSceneFile(scenes[0], errors);
+  }
   if (errors.length > 0) showAlert(errors.join('\n'));
   renderLibrary();
+}
+
+/** Loads scene file `f` (one step of undo); its error, or the luminaires it had to leave out, go to `errors`. */
+async function loadSceneFile(f: File, errors: string[]): Promise<void> {
+  const { json, missing } = sceneForLibrary(await f.text());
+  try {
+    await setSceneJson(json);
+  } catch (e) {
+    errors.push(`${f.name}: scene not loaded: ${errText(e)}`);
+    return;
+  }
+  if (missing) errors.push(`${f.name}: ${missing}`);
+  selectedLum = -1;
+  orbitForRoom();
+  if (plan) applyCamera();
+  syncRoomInputs();
+  syncSelection();
+  changed();
 }
 
 function mountZ(): number {
@@ -1106,38 +1134,18 @@ async function start(): Promise<void> {
     async () => (await (office ?? fetchBytes('scenes/office.json').then((b) => new TextDecoder().decode(b)))),
   ];
   for (const c of candidates) {
-    let json = await c();
-    if (!json) continue;
-    // a link can carry only the built-in files: luminaires of a file this browser lacks are left out
-    // (with one message), not the whole scene
-    let missing: string[] = [];
-    try {
-      const v = JSON.parse(json) as SceneJson;
-      if (Array.isArray(v.luminaires)) {
-        // (the wasm resolves a path by its file name too: `../luminaires/x.ldt` is the library's `x.ldt`)
-        const known = (n: unknown): boolean => typeof n !== 'string' || library.has(n) || library.has(n.split(/[\\/]/).pop() ?? n);
-        missing = [...new Set(v.luminaires.map((l) => l.photometry).filter((n) => !known(n)))];
-        if (missing.length > 0) {
-          const n0 = v.luminaires.length;
-          v.luminaires = v.luminaires.filter((l) => known(l.photometry));
-          json = JSON.stringify(v);
-          missing = [`scene: ${n0 - v.luminaires.length} of ${n0} luminaires left out: ${missing.join(', ')} ${missing.length > 1 ? 'are' : 'is'} not in this browser's library (load the file, then place them again)`];
-        }
-      }
-    } catch {
-      /* not JSON: setSceneJson says so */
-    }
+    const found = await c();
+    if (!found) continue;
+    const { json, missing } = sceneForLibrary(found);
     try {
       await setSceneJson(json);
-      if (missing[0]) showAlert(missing[0]);
+      if (missing) showAlert(`scene: ${missing}`);
       break;
     } catch (e) {
       showAlert(`scene not loaded: ${errText(e)}`);
     }
   }
-  const s = scene();
-  orbit = { ...orbit, target: [s.room.size[0] / 2, s.room.size[1] / 2, s.room.size[2] * 0.35], distance: Math.hypot(s.room.size[0], s.room.size[1]) * 0.45 };
-  // keep the scene's own camera until the user moves it
+  orbitForRoom();
   syncRoomInputs();
   renderLibrary();
   wireControls();
@@ -1146,6 +1154,36 @@ async function start(): Promise<void> {
   dirty = true;
   hooks.ready = true;
   mark('scene');
+}
+
+/**
+ * A scene JSON for this browser's library: a link or a scene file can name files this browser has
+ * not loaded, and their luminaires are left out (with one message, `missing`), not the whole scene.
+ * Not JSON: as it is (setScene says what is wrong).
+ */
+function sceneForLibrary(json: string): { json: string; missing: string | null } {
+  try {
+    const v = JSON.parse(json) as SceneJson;
+    if (!Array.isArray(v.luminaires)) return { json, missing: null };
+    // (the wasm resolves a path by its file name too: `../luminaires/x.ldt` is the library's `x.ldt`)
+    const known = (n: unknown): boolean => typeof n !== 'string' || library.has(n) || library.has(n.split(/[\\/]/).pop() ?? n);
+    const missing = [...new Set(v.luminaires.map((l) => l.photometry).filter((n) => !known(n)))];
+    if (missing.length === 0) return { json, missing: null };
+    const n0 = v.luminaires.length;
+    v.luminaires = v.luminaires.filter((l) => known(l.photometry));
+    return {
+      json: JSON.stringify(v),
+      missing: `${n0 - v.luminaires.length} of ${n0} luminaires left out: ${missing.join(', ')} ${missing.length > 1 ? 'are' : 'is'} not in this browser's library (load the file, then place them again)`,
+    };
+  } catch {
+    return { json, missing: null };
+  }
+}
+
+/** The orbit about the room's middle; the scene's own camera stays until the user moves it. */
+function orbitForRoom(): void {
+  const s = scene();
+  orbit = { ...orbit, target: [s.room.size[0] / 2, s.room.size[1] / 2, s.room.size[2] * 0.35], distance: Math.hypot(s.room.size[0], s.room.size[1]) * 0.45 };
 }
 
 /** The glossy methods need the LTC table: fetched on first use (not before the first frame). */

@@ -2,7 +2,7 @@
 // `npm test` builds the app (web/build.sh) first; the harness serves it with web/serve.sh.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, readData, box, toCss, seen, shadeSum } from './harness.mjs';
+import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, readData, box, toCss, seen, shadeSum, luxAt } from './harness.mjs';
 import { basename } from 'node:path';
 
 let env;
@@ -134,6 +134,70 @@ test('a file dropped on the room adds a [data-luminaire] and is placed where it 
   const after = await canvasPixels(page);
   assert.ok(box(after, target) > box(before, target) + 5, `drop point ${box(before, target).toFixed(1)} → ${box(after, target).toFixed(1)}`);
   assert.equal(await page.locator('#drop-hint').isHidden(), true);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('a scene file (.json) dropped or chosen loads that scene, its photometric files beside it join the library; a bad one changes nothing', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  const sceneOf = async () => JSON.parse(await page.evaluate(() => window.polylight.app().sceneJson()));
+  const s0 = await sceneOf();
+  const n0 = await libCount(page);
+  // the page's own scene JSON, edited: another room, a luminaire of a file the library lacks
+  // (soft_arrow.ies, given beside it) and one by a `polylight render` path
+  const scene = {
+    ...s0,
+    room: { ...s0.room, size: [5, 3.5, 3.0] },
+    boxes: [],
+    luminaires: [
+      { photometry: 'soft_arrow.ies', position: [1.5, 1.5, 2.998], nadir: [0, 0, -1], c0: [1, 0, 0], dimming: 1 },
+      { photometry: '../luminaires/pear.ies', position: [3.5, 2.0, 2.998], nadir: [0, 0, -1], c0: [0, 1, 0], dimming: 0.5 },
+    ],
+  };
+  const file = (name, text) => ({ name, mimeType: 'application/json', buffer: Buffer.from(text) });
+  await page.setInputFiles('#file-input', [
+    { name: 'soft_arrow.ies', mimeType: 'application/octet-stream', buffer: readData('soft_arrow.ies') },
+    file('room.json', JSON.stringify(scene)),
+  ]);
+  await page.waitForFunction((n) => document.querySelectorAll('[data-luminaire]').length > n, n0);
+  await page.waitForFunction(() => JSON.parse(window.polylight.app().sceneJson()).room.size[0] === 5);
+  await settle(page);
+  const s1 = await sceneOf();
+  assert.deepEqual(s1.room.size, [5, 3.5, 3.0]);
+  assert.deepEqual(s1.boxes, []);
+  assert.deepEqual(s1.luminaires.map((l) => [l.photometry, l.position, l.dimming]), scene.luminaires.map((l) => [l.photometry, l.position, l.dimming]), 'the photometric file was placed as well');
+  assert.equal(await page.inputValue('#room-x'), '5');
+  assert.equal(await page.locator('[role=alert]').isHidden(), true);
+  // the light is the scene's: the GPU's lux on the floor = polylight shade of the loaded scene
+  await page.check('#plan');
+  await settle(page);
+  for (const w of [[1.5, 1.5, 0], [3.2, 2.2, 0]]) {
+    const info = await luxAt(page, w);
+    const cpu = shadeSum(s1, info.point, info.normal, s1.method);
+    assert.ok(Math.abs(info.lux - cpu) / cpu < 0.01, `GPU ${info.lux} vs polylight shade ${cpu} at ${info.point}`);
+  }
+  // one step of undo
+  await page.click('#undo');
+  await settle(page);
+  const s2 = await sceneOf();
+  assert.deepEqual([s2.room, s2.boxes, s2.luminaires], [s0.room, s0.boxes, s0.luminaires]);
+  // not a scene: one alert naming the file, nothing changes
+  const before = await page.evaluate(() => window.polylight.app().sceneJson());
+  await page.setInputFiles('#file-input', file('broken.json', '{"room": {"size": [5, 4]}, "luminaires": []}'));
+  await page.locator('[role=alert]').waitFor({ state: 'visible' });
+  assert.match(await page.locator('[role=alert]').textContent(), /^broken\.json: scene not loaded: .*room/);
+  assert.equal(await page.evaluate(() => window.polylight.app().sceneJson()), before);
+  await page.setInputFiles('#file-input', file('notjson.json', 'room: 5'));
+  await page.waitForFunction(() => document.getElementById('alert').textContent.startsWith('notjson.json: scene not loaded'));
+  assert.equal(await page.evaluate(() => window.polylight.app().sceneJson()), before);
+  // a luminaire of a file this browser lacks is left out, with one message; the rest loads
+  const partial = { ...scene, luminaires: [scene.luminaires[1], { ...scene.luminaires[0], photometry: 'nowhere.ldt' }] };
+  await page.setInputFiles('#file-input', file('partial.json', JSON.stringify(partial)));
+  await page.waitForFunction(() => document.getElementById('alert').textContent.startsWith('partial.json: 1 of 2 luminaires left out: nowhere.ldt'));
+  await settle(page);
+  const s3 = await sceneOf();
+  assert.deepEqual(s3.luminaires.map((l) => l.photometry), ['../luminaires/pear.ies']);
   assert.deepEqual(errors, []);
   await context.close();
 });

@@ -4,7 +4,7 @@
 // scene JSON exported by the wasm, the pixels, or the downloaded file.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, polylightBin, ROOT, box, toCss, seen, shadeSum } from './harness.mjs';
+import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, polylightBin, ROOT, box, toCss, seen, shadeSum, luxAt } from './harness.mjs';
 import { execFileSync } from 'node:child_process';
 import { readFileSync, mkdtempSync } from 'node:fs';
 import { join, basename } from 'node:path';
@@ -134,12 +134,6 @@ test('dragging a luminaire moves it and its light', async () => {
   await context.close();
 });
 
-/** The GPU's lux at world point w (App.project, App.pixelInfo), with the surface point and normal it shaded. */
-async function luxAt(page, w) {
-  const dev = await page.evaluate((w) => window.polylight.app().project(w[0], w[1], w[2]), w);
-  assert.ok(dev, `world point ${w} is not in view`);
-  return JSON.parse(await page.evaluate(([x, y]) => window.polylight.app().pixelInfo(x, y), dev));
-}
 
 test('tilt aims the selected luminaire towards its C0: the scene, the light on the floor and polylight shade agree', async () => {
   const { page, context, errors } = await openApp(env);

@@ -226,13 +226,21 @@ export async function seen(page, w) {
   return toCss(page, [p[0], p[1]]);
 }
 
+/** The GPU's lux at world point w (App.project, App.pixelInfo), with the surface point and normal it shaded. */
+export async function luxAt(page, w) {
+  const dev = await page.evaluate((w) => window.polylight.app().project(w[0], w[1], w[2]), w);
+  assert.ok(dev, `world point ${w} is not in view`);
+  return JSON.parse(await page.evaluate(([x, y]) => window.polylight.app().pixelInfo(x, y), dev));
+}
+
 /**
  * Σ over the scene's luminaires of dimming × `polylight shade` at (point, normal) by `method`
- * (photometry paths of the scene are relative to public/scenes; library names are in public/luminaires).
+ * (photometry paths of the scene are relative to public/scenes; library names are in public/luminaires,
+ * or in tests/data for a file a test loaded).
  */
 export function shadeSum(scene, point, normal, method) {
   const lines = scene.luminaires.map((l) => JSON.stringify({
-    photometry: join(ROOT, 'public', 'luminaires', basename(l.photometry)),
+    photometry: [join(ROOT, 'public', 'luminaires', basename(l.photometry)), join(ROOT, 'tests', 'data', basename(l.photometry))].find((f) => existsSync(f)),
     luminaire: { position: l.position, nadir: l.nadir, c0: l.c0, ...(l.polygon ? { polygon: l.polygon } : {}) },
     point, normal, methods: [method],
   }));

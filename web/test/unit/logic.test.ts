@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  isPhotometryFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
+  isPhotometryFile, isSceneFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions,
   formatPercent, formatFrameError, splitMethod, joinMethod, methodParam, EditHistory, editKey, withViewOf,
 } from '../../src/logic.ts';
@@ -23,6 +23,14 @@ test('relative errors read as percentages', () => {
 test('the glossy methods need the LTC table', () => {
   for (const m of ['cubature+ltc', 'specular-reference', 'auto+ltc', 'auto+ltc:5']) assert.ok(isGlossyMethod(m), m);
   for (const m of ['auto', 'auto:10', 'cubature', 'point']) assert.ok(!isGlossyMethod(m), m);
+});
+
+test('scene file names', () => {
+  assert.ok(isSceneFile('scene.json'));
+  assert.ok(isSceneFile('Office.JSON '));
+  assert.ok(!isSceneFile('a.ldt'));
+  assert.ok(!isSceneFile('json'));
+  assert.ok(!isSceneFile('scene.json.txt'));
 });
 
 test('photometry file names', () => {
