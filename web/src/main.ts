@@ -8,8 +8,13 @@ import {
 } from './logic.ts';
 import * as store from './store.ts';
 
+/** `polylight info --json` of a file (src/cli/info.rs), the fields the page shows. */
 interface Info {
   manufacturer: string; luminaire: string; flux_lm: number; beam_angle_deg: number; max_cd: number; format: string;
+  version?: string; symmetry?: string; c_planes?: number; gamma_angles?: number; stated_flux_lm?: number | null;
+  lor_percent?: number | null; field_angle_deg?: number; downward_fraction?: number;
+  luminous_area?: { shape?: string; width_m?: number; length_m?: number; height_m?: number } | null;
+  warnings?: string[];
 }
 interface LibItem { name: string; bytes: Uint8Array; info: Info; builtin: boolean }
 interface Pick { point: [number, number, number]; normal: [number, number, number]; surface: string }
@@ -98,7 +103,7 @@ function renderLibrary(): void {
     const li = document.createElement('li');
     li.dataset.luminaire = item.name;
     li.setAttribute('aria-selected', String(item.name === selectedLib));
-    li.title = 'click to select, then click on the ceiling to place';
+    li.title = ['click to select, then click on the ceiling to place', ...infoLines(item.info)].join('\n');
     const svgNs = 'http://www.w3.org/2000/svg';
     const svg = document.createElementNS(svgNs, 'svg');
     svg.setAttribute('width', '48');
@@ -122,6 +127,16 @@ function renderLibrary(): void {
     const rest = document.createElement('span');
     rest.textContent = `${item.info.manufacturer || '—'} · ${item.info.flux_lm.toFixed(0)} lm · beam ${item.info.beam_angle_deg.toFixed(0)}° · ${item.name}`;
     meta.append(b, rest);
+    // what `polylight info` warns of (a flux that disagrees with the file's own, a pole the C planes
+    // disagree at, …): shown with the item, not as an alert — the file loaded
+    const warnings = item.info.warnings ?? [];
+    if (warnings.length > 0) {
+      const w = document.createElement('span');
+      w.className = 'warn';
+      w.textContent = `⚠ ${warnings[0]}${warnings.length > 1 ? ` (+${warnings.length - 1} more)` : ''}`;
+      w.title = warnings.join('\n');
+      meta.append(w);
+    }
     li.append(svg, meta);
     li.addEventListener('click', () => {
       selectedLib = item.name;
@@ -129,6 +144,20 @@ function renderLibrary(): void {
     });
     ul.appendChild(li);
   }
+}
+
+/** A library item's tooltip: what `polylight info` says of its file, a line each. */
+function infoLines(i: Info): string[] {
+  const fmt = (v: number | null | undefined, d: number) => (typeof v === 'number' && Number.isFinite(v) ? v.toFixed(d) : '—');
+  const a = i.luminous_area;
+  const area = a ? `${a.shape ?? ''} ${[a.width_m, a.length_m].filter((v) => typeof v === 'number' && v > 0).map((v) => `${fmt(v, 3)}`).join(' × ')} m`.trim() : 'none given';
+  return [
+    `${i.format.toUpperCase()}${i.version ? ` ${i.version}` : ''}${i.symmetry ? ` · symmetry ${i.symmetry}` : ''}${i.c_planes ? ` · ${i.c_planes} C planes × ${i.gamma_angles ?? '?'} γ` : ''}`,
+    `flux ${fmt(i.flux_lm, 0)} lm from the intensities${i.stated_flux_lm ? ` (file: ${fmt(i.stated_flux_lm, 0)} lm)` : ''}${typeof i.lor_percent === 'number' ? ` · LOR ${fmt(i.lor_percent, 1)} %` : ''}${typeof i.downward_fraction === 'number' ? ` · ${fmt(i.downward_fraction * 100, 0)} % down` : ''}`,
+    `max ${fmt(i.max_cd, 0)} cd · beam ${fmt(i.beam_angle_deg, 1)}° · field ${fmt(i.field_angle_deg, 1)}°`,
+    `luminous area ${area}`,
+    ...(i.warnings ?? []).map((w) => `⚠ ${w}`),
+  ];
 }
 
 /** Parses and adds a file; returns its library name, or null after showing one alert. */

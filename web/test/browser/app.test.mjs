@@ -202,6 +202,30 @@ test('a scene file (.json) dropped or chosen loads that scene, its photometric f
   await context.close();
 });
 
+test('a file that loads with a warning shows it with its library item, not as an alert; the tooltip is polylight info', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  // pear.ies stating 100 lm per lamp instead of 12000: its intensities integrate to far more
+  const pear = readData('pear.ies').toString('latin1');
+  const low = pear.replace(/(TILT=NONE\s*\n\s*\d+\s+)12000\./, '$1100.');
+  assert.notEqual(low, pear);
+  await page.setInputFiles('#file-input', { name: 'pear_low.ies', mimeType: 'application/octet-stream', buffer: Buffer.from(low, 'latin1') });
+  const item = page.locator('[data-luminaire="pear_low.ies"]');
+  await item.waitFor();
+  await settle(page);
+  const warn = await item.locator('.warn').textContent();
+  assert.match(warn, /^⚠ the flux integrated from the intensities \(\d+\.\d lm\) exceeds the lamp flux the file states \(100\.0 lm\)/);
+  assert.equal(await page.locator('[role=alert]').isHidden(), true, 'a warning is not an error');
+  const title = await item.getAttribute('title');
+  for (const part of [/^click to select/, /^IES .*LM-63.* · symmetry quadrant/, /flux \d+ lm from the intensities \(file: 100 lm\)/, /beam \d+\.\d° · field \d+\.\d°/, /luminous area /, /⚠ the flux integrated/]) {
+    assert.match(title, new RegExp(part.source, 'm'), `tooltip ${JSON.stringify(title)}`);
+  }
+  // a file without warnings has no warning line
+  assert.equal(await page.locator('[data-luminaire="pear.ies"] .warn').count(), 0);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('a malformed file shows one [role=alert] naming it and changes nothing', async () => {
   const { page, context, errors } = await openApp(env);
   await settle(page);
