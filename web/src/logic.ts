@@ -413,3 +413,31 @@ export class EditHistory {
     return this.ahead.length > 0;
   }
 }
+
+/** One placed luminaire for the scene's summary: its file's flux (lm, from the intensities), its
+ * power (W: the LDT lamp sets' wattage with ballast, the IES input watts; null when the file gives
+ * none) and its dimming. */
+export interface PlacedLuminaire { flux_lm: number; watts: number | null; dimming: number }
+
+/**
+ * The scene's installed light, as a designer reads it: the count, the flux the luminaires emit (×
+ * dimming), the installed power (undimmed, as lighting power density is counted) and that power per
+ * m² of floor, and the luminaires' efficacy (undimmed flux per installed watt) — or which files do
+ * not give their power.
+ */
+export function sceneSummary(lums: PlacedLuminaire[], floorM2: number): string {
+  const n = lums.length;
+  if (n === 0) return 'no luminaires';
+  const flux = lums.reduce((s, l) => s + l.flux_lm * l.dimming, 0);
+  const full = lums.reduce((s, l) => s + l.flux_lm, 0);
+  const known = lums.filter((l) => l.watts !== null && l.watts > 0);
+  const w = known.reduce((s, l) => s + (l.watts ?? 0), 0);
+  const lm = `${Math.round(flux).toLocaleString('en-US')} lm`;
+  let power: string;
+  if (known.length === n) {
+    power = `${w >= 100 ? w.toFixed(0) : w.toFixed(1)} W installed${floorM2 > 0 ? ` · ${(w / floorM2).toFixed(2)} W/m²` : ''} · ${(full / w).toFixed(0)} lm/W`;
+  } else {
+    power = `power not given for ${n - known.length} of ${n}`;
+  }
+  return `${n} luminaire${n === 1 ? '' : 's'} · ${lm} · ${power}`;
+}

@@ -4,7 +4,7 @@ import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
   isPhotometryFile, isSceneFile, isGlossyMethod, splitMethod, joinMethod, methodParam, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel, dropPositions,
-  formatFrameError, EditHistory, withViewOf, type FrameError, type Orbit,
+  formatFrameError, EditHistory, withViewOf, sceneSummary, type FrameError, type Orbit,
 } from './logic.ts';
 import * as store from './store.ts';
 
@@ -13,6 +13,7 @@ interface Info {
   manufacturer: string; luminaire: string; flux_lm: number; beam_angle_deg: number; max_cd: number; format: string;
   version?: string; symmetry?: string; c_planes?: number; gamma_angles?: number; stated_flux_lm?: number | null;
   lor_percent?: number | null; field_angle_deg?: number; downward_fraction?: number;
+  lamps?: { count: number; flux_lm: number; wattage_w: number }[];
   luminous_area?: { shape?: string; width_m?: number; length_m?: number; height_m?: number } | null;
   warnings?: string[];
 }
@@ -406,9 +407,22 @@ $<HTMLInputElement>('file-input').addEventListener('change', (e) => {
 });
 
 // ---------- controls ----------
+/** The scene's summary line (logic.ts, `sceneSummary`): luminaires, flux, installed power. */
+function showSceneSummary(): void {
+  if (!app) return;
+  const s = scene();
+  const lums = s.luminaires.map((l) => {
+    const item = library.get(l.photometry) ?? library.get(l.photometry.split(/[\\/]/).pop() ?? l.photometry);
+    const w = (item?.info.lamps ?? []).reduce((t, x) => t + (x.wattage_w > 0 ? x.wattage_w : 0), 0);
+    return { flux_lm: item?.info.flux_lm ?? 0, watts: w > 0 ? w : null, dimming: l.dimming ?? 1 };
+  });
+  $('scene-summary').textContent = sceneSummary(lums, s.room.size[0] * s.room.size[1]);
+}
+
 function changed(): void {
   dirty = true;
   restart = true;
+  showSceneSummary();
   // a luminaire being dragged records one step when the drag ends (pointerup)
   if (drag?.mode !== 'move') recordEdit();
   scheduleSave();
@@ -1180,6 +1194,7 @@ async function start(): Promise<void> {
   wireControls();
   edits.reset(app.sceneJson());
   syncUndoButtons();
+  showSceneSummary();
   dirty = true;
   hooks.ready = true;
   mark('scene');

@@ -2,7 +2,9 @@
 // `npm test` builds the app (web/build.sh) first; the harness serves it with web/serve.sh.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, readData, box, toCss, seen, shadeSum, luxAt } from './harness.mjs';
+import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, readData, box, toCss, seen, shadeSum, luxAt, polylightBin, ROOT } from './harness.mjs';
+import { execFileSync } from 'node:child_process';
+import { join } from 'node:path';
 import { basename } from 'node:path';
 
 let env;
@@ -198,6 +200,39 @@ test('a scene file (.json) dropped or chosen loads that scene, its photometric f
   await settle(page);
   const s3 = await sceneOf();
   assert.deepEqual(s3.luminaires.map((l) => l.photometry), ['../luminaires/pear.ies']);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('the scene summary line: luminaires, their flux × dimming and installed power, as polylight info gives them', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  const s = JSON.parse(await page.evaluate(() => window.polylight.app().sceneJson()));
+  const info = (name) => JSON.parse(execFileSync(polylightBin(), ['info', join(ROOT, 'public', 'luminaires', basename(name)), '--json']).toString());
+  let flux = 0;
+  let full = 0;
+  let watts = 0;
+  for (const l of s.luminaires) {
+    const i = info(l.photometry);
+    flux += i.flux_lm * (l.dimming ?? 1);
+    full += i.flux_lm;
+    watts += i.lamps.reduce((t, x) => t + x.wattage_w, 0);
+  }
+  assert.ok(watts > 0, 'the office files give their power');
+  const area = s.room.size[0] * s.room.size[1];
+  const want = `${s.luminaires.length} luminaires · ${Math.round(flux).toLocaleString('en-US')} lm · ${watts >= 100 ? watts.toFixed(0) : watts.toFixed(1)} W installed · ${(watts / area).toFixed(2)} W/m² · ${(full / watts).toFixed(0)} lm/W`;
+  assert.equal(await page.locator('#scene-summary').textContent(), want);
+  console.log(`scene summary: ${want}`);
+  // it follows the scene: a file placed adds its flux; one without its power says so
+  const defined = JSON.parse(execFileSync(polylightBin(), ['info', join(ROOT, 'tests', 'data', 'defined.ies'), '--json']).toString());
+  await page.setInputFiles('#file-input', { name: 'defined.ies', mimeType: 'application/octet-stream', buffer: readData('defined.ies') });
+  await page.waitForFunction((n) => window.polylight.app().luminaireCount() === n, s.luminaires.length + 1);
+  await settle(page);
+  const text = await page.locator('#scene-summary').textContent();
+  const lm = `${Math.round(flux + defined.flux_lm).toLocaleString('en-US')} lm`;
+  const dw = defined.lamps.reduce((t, x) => t + x.wattage_w, 0);
+  assert.ok(text.startsWith(`${s.luminaires.length + 1} luminaires · ${lm} · `), `${text} (want ${lm})`);
+  assert.match(text, dw > 0 ? / W installed · / : /power not given for 1 of /);
   assert.deepEqual(errors, []);
   await context.close();
 });

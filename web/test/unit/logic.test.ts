@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import {
   isPhotometryFile, isSceneFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions,
-  formatPercent, formatFrameError, splitMethod, joinMethod, methodParam, EditHistory, editKey, withViewOf,
+  formatPercent, formatFrameError, splitMethod, joinMethod, methodParam, EditHistory, editKey, withViewOf, sceneSummary,
 } from '../../src/logic.ts';
 
 test('relative errors read as percentages', () => {
@@ -248,4 +248,14 @@ test('undo and redo step through the edits, never through the camera, the method
   assert.deepEqual(loaded.luminaires[0].position, [1, 1, 2.7]);
   assert.deepEqual(loaded.camera, { position: [9, 0, 1] });
   assert.equal(loaded.method, 'auto:10');
+});
+
+test('the scene summary: count, dimmed flux, installed power, W/m² and lm/W, or which files lack power', () => {
+  assert.equal(sceneSummary([], 24), 'no luminaires');
+  assert.equal(
+    sceneSummary([{ flux_lm: 4000, watts: 40, dimming: 1 }, { flux_lm: 2000, watts: 20, dimming: 0.5 }], 24),
+    '2 luminaires · 5,000 lm · 60.0 W installed · 2.50 W/m² · 100 lm/W',
+  );
+  assert.equal(sceneSummary([{ flux_lm: 12000, watts: 155, dimming: 1 }], 0), '1 luminaire · 12,000 lm · 155 W installed · 77 lm/W');
+  assert.equal(sceneSummary([{ flux_lm: 1000, watts: null, dimming: 1 }, { flux_lm: 1000, watts: 0, dimming: 1 }, { flux_lm: 1000, watts: 10, dimming: 1 }], 10), '3 luminaires · 3,000 lm · power not given for 2 of 3');
 });
