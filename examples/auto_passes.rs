@@ -1,7 +1,8 @@
 //! GPU time of each illuminance pass of `auto` (and the other methods given) in the 24-luminaire
 //! office, by timestamp queries: the median over ROUNDS frames of each pass (classify, indirect
 //! sizes, Gauss rules, clipped point, near field) — where `auto`'s time goes on this adapter.
-//! cargo run --release --example auto_passes [W H ROUNDS]  (METHODS=point,auto,auto:50 by default)
+//! cargo run --release --example auto_passes [W H ROUNDS]  (METHODS=point,auto,auto:50 by default;
+//! POLYLIGHT_ROOT the repository when run from elsewhere: scripts/device-bench.sh passes)
 use polylight::bench::run::office24;
 use polylight::gpu::{PassTimestamps, Renderer, native};
 use polylight::scene::Scene;
@@ -10,7 +11,8 @@ use polylight::shading::Method;
 fn main() {
     let a: Vec<String> = std::env::args().collect();
     let (w, h, rounds) = if a.len() >= 4 { (a[1].parse().unwrap(), a[2].parse().unwrap(), a[3].parse().unwrap()) } else { (256u32, 144u32, 7usize) };
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    // (POLYLIGHT_ROOT: the repository when the binary runs elsewhere than it was built, scripts/device-bench.sh)
+    let root = std::path::PathBuf::from(std::env::var("POLYLIGHT_ROOT").unwrap_or_else(|_| env!("CARGO_MANIFEST_DIR").into()));
     let base = Scene::load(&root.join("public/scenes/office.json")).unwrap();
     let sc = office24(&base);
     let (device, queue, desc, granted) = native::headless_device_with(wgpu::Features::TIMESTAMP_QUERY).unwrap();

@@ -14,6 +14,9 @@
 #           writes $OUT/bench.tar.gz (the bench's output folder) and $OUT/bench.log.
 #           If device time is left, a second run with `--band-pixels 4194304` (each frame one
 #           submission instead of 13 / 27 bands at 1280×720 / 1920×1080) shows what the bands' submissions cost there.
+#           `bash scripts/device-bench.sh passes [W H ROUNDS]` (default 1280 720 9) times each of `auto`'s
+#           passes there (examples/auto_passes.rs, timestamp queries; office-24) into $OUT/passes.log:
+#           where `auto`'s time goes on a GPU, against `point` (issue 6's goal).
 #   here:   bash scripts/device-bench.sh unpack FILES_AT/bench.tar.gz bench/results-DEVICE
 #           then commit that folder; its benchmarks.md names the adapter, date, command and commit.
 # `run` works on any machine with a Vulkan adapter (tested here on lavapipe with OUT set and
@@ -26,7 +29,8 @@ prepare() {
     grep -qxF "/$dev/" .git/info/exclude 2>/dev/null || echo "/$dev/" >>.git/info/exclude
     cargo build --release --bin polylight
     rm -rf "$dev" && mkdir -p "$dev/shared" "$dev/gl"
-    cp "${CARGO_TARGET_DIR:-target}/release/polylight" "$dev/"
+    cargo build --release --example auto_passes
+    cp "${CARGO_TARGET_DIR:-target}/release/polylight" "${CARGO_TARGET_DIR:-target}/release/examples/auto_passes" "$dev/"
     if [ -d ../shared/photometry ]; then cp -r ../shared/photometry "$dev/shared/"; fi
     git rev-parse --short=12 HEAD >"$dev/COMMIT"
     [ -z "$(git status --porcelain --untracked-files=no)" ] || echo "+dirty" >>"$dev/COMMIT"
@@ -42,7 +46,8 @@ prepare() {
     echo "prepared $dev (commit $(tr -d '\n' <"$dev/COMMIT")); on the device: bash scripts/device-bench.sh run"
 }
 
-run() {
+# The loaders and the NVIDIA ICD, the shared files, the commit: what both `run` and `passes` need.
+device_env() {
     out=${OUT:?OUT is not set: run this through the device tool, or set OUT=DIR}
     [ -x "$dev/polylight" ] || { echo "device-bench: no $dev/polylight: run 'prepare' here and carry $dev" >&2; exit 2; }
     if ! ldconfig -p 2>/dev/null | grep -q libvulkan.so.1; then
@@ -61,6 +66,10 @@ run() {
     POLYLIGHT_COMMIT=$(tr -d '\n' <"$dev/COMMIT" 2>/dev/null || echo unknown)
     export XDG_RUNTIME_DIR=${XDG_RUNTIME_DIR:-/tmp/xdg}
     mkdir -p "$XDG_RUNTIME_DIR"
+}
+
+run() {
+    device_env
     local res=/tmp/polylight-bench
     rm -rf "$res"
     nvidia-smi -L >"$out/bench.log" 2>&1 || true
@@ -70,6 +79,17 @@ run() {
     set -e
     [ -d "$res" ] && tar -czf "$out/bench.tar.gz" -C "$res" .
     exit "$rc"
+}
+
+passes() {
+    device_env
+    [ -x "$dev/auto_passes" ] || { echo "device-bench: no $dev/auto_passes: run 'prepare' here again" >&2; exit 2; }
+    nvidia-smi -L >"$out/passes.log" 2>&1 || true
+    echo "commit $POLYLIGHT_COMMIT" >>"$out/passes.log"
+    # (the example reads public/scenes/office.json relative to the crate root it was built in: run it here)
+    METHODS=${METHODS:-point,auto,auto:10,auto:50,cubature,cubature-adaptive:1} POLYLIGHT_ROOT=$PWD \
+        "$dev/auto_passes" "${1:-1280}" "${2:-720}" "${3:-9}" 2>&1 | tee -a "$out/passes.log"
+    exit "${PIPESTATUS[0]}"
 }
 
 unpack() {
@@ -83,6 +103,7 @@ unpack() {
 case "${1:-}" in
     prepare) shift; prepare "$@" ;;
     run) shift; run "$@" ;;
+    passes) shift; passes "$@" ;;
     unpack) shift; unpack "$@" ;;
-    *) echo "usage: bash scripts/device-bench.sh prepare | run [BENCH ARGS...] | unpack FILE.tar.gz DIR" >&2; exit 2 ;;
+    *) echo "usage: bash scripts/device-bench.sh prepare | run [BENCH ARGS...] | passes [W H ROUNDS] | unpack FILE.tar.gz DIR" >&2; exit 2 ;;
 esac
