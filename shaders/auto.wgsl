@@ -243,6 +243,10 @@ struct AutoWork {
 // Indirect dispatch sizes: [0..3) the Gauss-rule pass, [4..7) the near-field pass, [8..11) the
 // clipped-point pass.
 @group(0) @binding(8) var<storage, read_write> auto_args: array<u32, 12>;
+// The tiers view (src/gpu/mod.rs, View::Tiers): per pixel, how many luminaires a Gauss rule (bits
+// 0–9), the near field (10–19) and the clipped point (20–29) evaluated — shading::auto::Stats's gauss4 +
+// gauss5, near and clipped —, added up over the luminaire groups (each frame starts at 0).
+@group(0) @binding(13) var<storage, read_write> auto_tiers: array<u32>;
 
 const AUTO_GROUP: u32 = 32u;
 // The pre-pass values of the group's luminaires (auto_point: e_i, −B or AUTO_CULLED) for the tier loop.
@@ -332,6 +336,7 @@ fn auto_classify(@builtin(global_invocation_id) gid: vec3u) {
         }
     }
     accum[idx] = accum[idx] + acc;
+    auto_tiers[idx] = auto_tiers[idx] + (countOneBits(m1 | m5) | (countOneBits(m2) << 10u) | (countOneBits(m3) << 20u));
     let cap = arrayLength(&auto_work.items) / 3u;
     if ((m1 | m5) != 0u) {
         let k = atomicAdd(&auto_work.n1, 1u);

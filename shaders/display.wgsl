@@ -3,12 +3,15 @@
 //                1 − e^(−x), sRGB encoding (IEC 61966-2-1) unless the target format is *Srgb;
 //   illuminance: false colour of E / scale (the colour map of src/gpu/colormap.rs);
 //   difference:  signed relative difference (E − E_ref) / max(E_ref, floor), black at 0,
-//                red for more light than the reference, blue for less, full colour at ±scale.
+//                red for more light than the reference, blue for less, full colour at ±scale;
+//   tiers:       `auto`'s choice (auto_tiers, shaders/auto.wgsl): over a dim shaded picture, green ∝
+//                the luminaires a Gauss rule took, red ∝ the near field's (cubature-adaptive), blue ∝
+//                the clipped point's, each full at 4; plain grey where every luminaire was a point.
 // In the shaded view the luminaires' polygons in front of the visible surface are drawn white (a
 // marker, not their photometric luminance); the other views show the surfaces' values only.
 
 struct Display {
-    size: vec4u,   // width, height, mode (0 shaded, 1 illuminance, 2 difference), 1 when the target is *Srgb
+    size: vec4u,   // width, height, mode (0 shaded, 1 illuminance, 2 difference, 3 tiers), 1 when the target is *Srgb
     a: vec4f,      // exposure, 1/frames, 1/reference frames, false-colour scale (lux)
     b: vec4f,      // difference scale, difference floor (lux), split x in pixels (0: no split), unused
 };
@@ -20,6 +23,7 @@ struct Display {
 @group(0) @binding(4) var<storage, read> lums: array<Lum>;
 @group(0) @binding(5) var<uniform> frame: Frame;
 @group(0) @binding(6) var<storage, read> spec_accum: array<f32>; // specular luminance (cd/m²), cubature+ltc / specular-reference; 0 otherwise
+@group(0) @binding(7) var<storage, read> auto_tiers: array<u32>; // auto's tier counts (tiers view); 0 for other methods
 
 // Whether the primary ray of pixel (x, y) (as in gbuffer.wgsl) meets a luminaire polygon before
 // distance t_max (inclusive, so a polygon flush with a surface is drawn).
@@ -133,6 +137,13 @@ fn fs_main(@builtin(position) pos: vec4f) -> @location(0) vec4f {
         return vec4f(s, s, s, 1.0);
     } else if (disp.size.z == 1u) {
         c = falsecolour(e / max(disp.a.w, 1e-30));
+    } else if (disp.size.z == 3u) {
+        let t = auto_tiers[idx];
+        let k = min(vec3f(f32((t >> 10u) & 1023u), f32(t & 1023u), f32((t >> 20u) & 1023u)) * 0.25, vec3f(1.0));
+        let l = gp.w * e / 3.14159265358979;
+        let g = 0.35 * (1.0 - exp(-l * disp.a.x));
+        c = select(vec3f(g), vec3f(0.25 * g) + 0.75 * k, max(k.x, max(k.y, k.z)) > 0.0);
+        c = vec3f(srgb_encode(c.x), srgb_encode(c.y), srgb_encode(c.z));
     } else {
         let er = max(ref_accum[idx] * disp.a.z, 0.0);
         let d = (e - er) / max(er, disp.b.y);

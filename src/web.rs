@@ -635,6 +635,7 @@ impl App {
         let view = match self.view.as_str() {
             "illuminance" => View::Illuminance,
             "difference" => View::Difference,
+            "tiers" => View::Tiers,
             _ => View::Shaded,
         };
         let p = DisplayParams {
@@ -749,8 +750,10 @@ impl App {
     }
 
     /// What the picture shows at pixel (px, py): a Promise of `{"lux", "point", "normal"}` read back
-    /// from the GPU (the current method's illuminance and the G-buffer), or null where no surface
-    /// is seen. The renderer stays usable while the read is pending.
+    /// from the GPU (the current method's illuminance and the G-buffer) — with `auto` and `auto+ltc`
+    /// also `"auto_tiers": {"gauss", "near", "clipped"}`, how many luminaires each of its tiers took
+    /// there (the tiers view) —, or null where no surface is seen. The renderer stays usable while the
+    /// read is pending.
     #[wasm_bindgen(js_name = pixelInfo)]
     pub fn pixel_info(&self, px: f64, py: f64) -> js_sys::Promise {
         let (w, h) = self.renderer.size();
@@ -759,12 +762,18 @@ impl App {
         } else {
             Err(format!("pixel ({px}, {py}) outside the {w}x{h} frame"))
         };
+        let auto = matches!(self.scene.method, Method::Auto { .. } | Method::AutoLtc { .. });
         wasm_bindgen_futures::future_to_promise(async move {
-            let (e, p, n) = read.map_err(|e| JsValue::from(JsError::new(&e)))?.finish().await.map_err(|e| JsValue::from(JsError::new(&e)))?;
+            let (e, p, n, t) = read.map_err(|e| JsValue::from(JsError::new(&e)))?.finish_with_tiers().await.map_err(|e| JsValue::from(JsError::new(&e)))?;
             if p[3] < 0.0 {
                 return Ok(JsValue::NULL);
             }
-            Ok(JsValue::from_str(&json!({ "lux": e, "point": [p[0], p[1], p[2]], "normal": [n[0], n[1], n[2]] }).to_string()))
+            let mut v = json!({ "lux": e, "point": [p[0], p[1], p[2]], "normal": [n[0], n[1], n[2]] });
+            if auto {
+                // how many luminaires auto's tiers took there (the tiers view)
+                v["auto_tiers"] = json!({ "gauss": t[0], "near": t[1], "clipped": t[2] });
+            }
+            Ok(JsValue::from_str(&v.to_string()))
         })
     }
 

@@ -465,3 +465,70 @@ fn methods_match_cpu_for_aimed_luminaires() {
         }
     }
 }
+
+/// The tiers view (`View::Tiers`, `Renderer::read_auto_tiers`): per pixel, how many luminaires each
+/// of `auto`'s tiers took on the GPU is what the CPU's `auto::Stats` counts at the pixel's world point
+/// (Gauss rules = gauss4 + gauss5, near field, clipped point) — in the 24-luminaire office at `auto`
+/// and `auto:50`, and in the near scene in two luminaire groups and bands; a pixel may differ where a
+/// tier decision ties in f32 (≤ 1 % of the pixels). Another method leaves the counts at zero, and the
+/// view draws them (green where a Gauss rule was taken, grey where all were point lights).
+#[test]
+fn tiers_view_counts_match_cpu() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let office = polylight::bench::run::office24(&Scene::load(&root.join("public/scenes/office.json")).unwrap());
+    let near = near_scene_with(39, true);
+    for (s, name, band) in [(&office, "auto", None), (&office, "auto:50", None), (&near, "auto:10", Some(96 * 16))] {
+        let m = Method::parse(name).unwrap();
+        let tol = m.auto_tolerance().unwrap();
+        let mut r = renderer();
+        if let Some(b) = band {
+            r.set_band_pixels(b);
+        }
+        r.resize(96, 72).unwrap();
+        r.set_scene(s).unwrap();
+        r.set_method(m);
+        r.accumulate(1).unwrap();
+        let tiers = pollster::block_on(r.read_auto_tiers()).unwrap();
+        let (gp, gn) = pollster::block_on(r.read_gbuffer()).unwrap();
+        let lums: Vec<_> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();
+        let (mut n, mut differ, mut gpu_sum, mut cpu_sum) = (0usize, 0usize, [0u64; 3], [0u64; 3]);
+        for i in 0..tiers.len() {
+            if gp[i][3] < 0.0 {
+                assert_eq!(tiers[i], [0, 0, 0], "{name}: a pixel without a surface has tiers");
+                continue;
+            }
+            n += 1;
+            let (_, st) = auto::illuminance_scene_tol(&lums, d3(gp[i]), d3(gn[i]), tol);
+            let cpu = [(st.gauss4 + st.gauss5) as u32, st.near as u32, st.clipped as u32];
+            if cpu != tiers[i] {
+                differ += 1;
+            }
+            for k in 0..3 {
+                gpu_sum[k] += tiers[i][k] as u64;
+                cpu_sum[k] += cpu[k] as u64;
+            }
+        }
+        eprintln!("{name}: {n} pixels, tiers (Gauss, near, clipped) GPU {gpu_sum:?} CPU {cpu_sum:?}, {differ} pixels differ");
+        assert!(n > 3000, "{name}: only {n} pixels");
+        assert!(differ * 100 <= n, "{name}: the tiers differ at {differ} of {n} pixels");
+        assert!(gpu_sum[0] + gpu_sum[1] + gpu_sum[2] > 0, "{name}: auto refined nothing: the test shows nothing");
+        for k in 0..3 {
+            assert!(gpu_sum[k].abs_diff(cpu_sum[k]) * 100 <= cpu_sum[k].max(1) * 2 + 100, "{name}: tier {k}: GPU {} vs CPU {}", gpu_sum[k], cpu_sum[k]);
+        }
+        // the view: a Gauss-rule pixel is green-dominated, a point-only one grey
+        let img = pollster::block_on(r.draw_to_rgba8(&polylight::gpu::DisplayParams { view: polylight::gpu::View::Tiers, exposure: s.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0 })).unwrap();
+        let px = |i: usize| [img[4 * i], img[4 * i + 1], img[4 * i + 2]];
+        if let Some(i) = (0..tiers.len()).find(|&i| gp[i][3] >= 0.0 && tiers[i][0] >= 2 && tiers[i][1] == 0 && tiers[i][2] == 0) {
+            let [r_, g, b] = px(i);
+            assert!(g > r_ + 60 && g > b + 60, "{name}: pixel {i} with tiers {:?} drawn {:?}", tiers[i], px(i));
+        }
+        if let Some(i) = (0..tiers.len()).find(|&i| gp[i][3] >= 0.0 && tiers[i] == [0, 0, 0]) {
+            let [r_, g, b] = px(i);
+            assert!(r_ == g && g == b, "{name}: point-only pixel {i} drawn {:?}", px(i));
+        }
+        // another method: no tiers
+        r.set_method(Method::Cubature);
+        r.accumulate(1).unwrap();
+        assert!(pollster::block_on(r.read_auto_tiers()).unwrap().iter().all(|t| *t == [0, 0, 0]), "{name}: tiers left after cubature");
+    }
+}

@@ -102,3 +102,20 @@ fn pfm_is_little_endian_bottom_to_top() {
     assert_eq!(body, vec![3.0, 4.0, 1.0, 2.0]);
     assert_eq!(polylight::cli::render::read_pfm(&b).unwrap().2, vec![1.0, 2.0, 3.0, 4.0]);
 }
+
+/// `--view tiers` (auto's choice per pixel): with `auto` an image where some pixels are green (a Gauss
+/// rule) and the counts on stderr; with a method that chooses nothing, one error saying so.
+#[test]
+fn tiers_view_shows_autos_choice_and_needs_auto() {
+    let png = tmp("tiers.png");
+    let (ok, err) = render(&[&office(), "--method", "auto", "--width", "64", "--height", "48", "--out", png.to_str().unwrap(), "--view", "tiers"]);
+    assert!(ok, "{err}");
+    let line = err.lines().find(|l| l.starts_with("auto's tiers over the ")).unwrap_or_else(|| panic!("no tiers line: {err}"));
+    let gauss: f64 = line.split("Gauss rules ").nth(1).and_then(|s| s.split(' ').next()).and_then(|s| s.parse().ok()).unwrap_or_else(|| panic!("{line}"));
+    assert!(gauss > 0.5, "{line}");
+    let img = tiny_skia::Pixmap::load_png(&png).unwrap();
+    assert!(img.pixels().iter().any(|p| p.green() as i32 > p.red() as i32 + 60 && p.green() as i32 > p.blue() as i32 + 60), "no green pixel");
+    let (ok, err) = render(&[&office(), "--method", "cubature", "--width", "16", "--height", "12", "--out", png.to_str().unwrap(), "--view", "tiers"]);
+    assert!(!ok);
+    assert!(err.contains("--view tiers shows auto's choice per pixel; the method is cubature"), "{err}");
+}

@@ -1,6 +1,8 @@
 //! `polylight render SCENE.json --method M --width W --height H --out OUT.png [--raw OUT.pfm]
-//! [--view shaded|illuminance|difference] [--frames N]` (issue 4, item 3): the scene rendered
-//! headless on the GPU (lavapipe without one); the adapter is printed to stderr.
+//! [--view shaded|illuminance|difference|tiers] [--frames N]` (issue 4, item 3): the scene rendered
+//! headless on the GPU (lavapipe without one); the adapter is printed to stderr. `tiers` (with `auto`,
+//! `auto:T` or `auto+ltc`) shows which method `auto` took where (src/gpu/mod.rs, `View::Tiers`) and
+//! prints the counts per pixel.
 //!
 //! `--raw` writes the per-pixel illuminance in lux of the visible surface (direct light, before
 //! exposure) as a single-channel little-endian PFM: header `Pf\nW H\n-1.0\n`, then W·H f32, rows
@@ -12,7 +14,7 @@ use crate::shading::Method;
 use std::path::{Path, PathBuf};
 use tiny_skia::{Color, IntSize, Paint, Pixmap, Rect, Transform};
 
-const USAGE: &str = "usage: polylight render SCENE.json [--method M] [--width W] [--height H] --out OUT.png [--raw OUT.pfm] [--view shaded|illuminance|difference] [--frames N]";
+const USAGE: &str = "usage: polylight render SCENE.json [--method M] [--width W] [--height H] --out OUT.png [--raw OUT.pfm] [--view shaded|illuminance|difference|tiers] [--frames N]";
 
 struct Args {
     scene: PathBuf,
@@ -90,6 +92,9 @@ fn run_inner(args: &[String]) -> Result<(), String> {
     let a = parse_args(args)?;
     let scene = Scene::load(&a.scene)?;
     let method = a.method.unwrap_or(scene.method);
+    if a.view == View::Tiers && !matches!(method, Method::Auto { .. } | Method::AutoLtc { .. }) {
+        return Err(format!("--view tiers shows auto's choice per pixel; the method is {} (give --method auto, auto:T or auto+ltc)", method.label()));
+    }
     let (mut r, adapter) = crate::gpu::native::headless_renderer()?;
     eprintln!("adapter: {adapter}");
     r.resize(a.width, a.height)?;
@@ -105,6 +110,24 @@ fn run_inner(args: &[String]) -> Result<(), String> {
     let mut bar: Option<(f64, bool)> = None;
     match a.view {
         View::Shaded => {}
+        View::Tiers => {
+            let t = pollster::block_on(r.read_auto_tiers())?;
+            let (gp, _) = pollster::block_on(r.read_gbuffer())?;
+            let surf: Vec<&[u32; 3]> = t.iter().zip(&gp).filter(|(_, p)| p[3] >= 0.0).map(|(t, _)| t).collect();
+            let n = surf.len().max(1) as f64;
+            let mean = |k: usize| surf.iter().map(|t| t[k] as f64).sum::<f64>() / n;
+            let some = |k: usize| surf.iter().filter(|t| t[k] > 0).count() as f64 / n;
+            eprintln!(
+                "auto's tiers over the {} surface pixels (luminaires per pixel; share of pixels with any): Gauss rules {:.3} ({:.1} %), near field {:.3} ({:.1} %), clipped point {:.3} ({:.1} %); the rest point lights or culled",
+                surf.len(),
+                mean(0),
+                100.0 * some(0),
+                mean(1),
+                100.0 * some(1),
+                mean(2),
+                100.0 * some(2)
+            );
+        }
         View::Illuminance => {
             // The scale's top: the 99th percentile of the lit pixels, rounded up to 1, 2 or 5 × 10^k
             // (a luminaire next to a wall or ceiling would otherwise squeeze the room into one colour).

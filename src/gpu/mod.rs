@@ -45,6 +45,11 @@ pub enum View {
     Shaded,
     Illuminance,
     Difference,
+    /// `auto`'s choice per pixel (issue 6, "model no more than a scene needs"): over a dim shaded
+    /// picture, green for the luminaires a Gauss rule evaluated, red for the near field
+    /// (cubature-adaptive), blue for the clipped point, each full at four luminaires; grey where every
+    /// luminaire was a point light or culled. Black for a method that is not `auto` / `auto+ltc`.
+    Tiers,
 }
 
 impl View {
@@ -53,7 +58,8 @@ impl View {
             "shaded" => Ok(View::Shaded),
             "illuminance" => Ok(View::Illuminance),
             "difference" => Ok(View::Difference),
-            _ => Err(format!("unknown view '{s}' (expected shaded, illuminance or difference)")),
+            "tiers" => Ok(View::Tiers),
+            _ => Err(format!("unknown view '{s}' (expected shaded, illuminance, difference or tiers)")),
         }
     }
 }
@@ -161,6 +167,10 @@ pub struct Renderer {
     ref_accum: wgpu::Buffer,
     /// Specular luminance per pixel (cd/m², Σ over frames), written by `cubature+ltc` (issue 7).
     spec_accum: wgpu::Buffer,
+    /// `auto`'s tier counts per pixel (shaders/auto.wgsl `auto_tiers`: luminaires by a Gauss rule in
+    /// bits 0–9, by the near field in 10–19, by the clipped point in 20–29), cleared with each frame's
+    /// accumulator; the tiers view shows them ([`Renderer::read_auto_tiers`]).
+    auto_tiers: wgpu::Buffer,
     /// The LTC table (`LtcTable::gpu_words`) and the `cubature+ltc` layout (illum's 0–6 + 7–9).
     ltc_buf: wgpu::Buffer,
     /// False until an LTC table was given ([`Renderer::with_ltc`]).
@@ -266,7 +276,7 @@ impl Renderer {
         let gloss_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("gloss"), entries: &gloss_entries });
         let gloss_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("gloss"), bind_group_layouts: &[Some(&gloss_bgl)], immediate_size: 0 });
         let mut auto_entries = illum_entries.to_vec();
-        auto_entries.extend([storage_entry(7, cs, false), storage_entry(8, cs, false)]);
+        auto_entries.extend([storage_entry(7, cs, false), storage_entry(8, cs, false), storage_entry(13, cs, false)]);
         let auto_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("auto"), entries: &auto_entries });
         let auto_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("auto"), bind_group_layouts: &[Some(&auto_bgl)], immediate_size: 0 });
         // (binding 8, the indirect sizes, only in its args pass, which runs on auto's layout: WebGPU
@@ -300,7 +310,7 @@ impl Renderer {
         let fs = wgpu::ShaderStages::FRAGMENT;
         let disp_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("display"),
-            entries: &[uniform_entry(0, fs), storage_entry(1, fs, true), storage_entry(2, fs, true), storage_entry(3, fs, true), storage_entry(4, fs, true), uniform_entry(5, fs), storage_entry(6, fs, true)],
+            entries: &[uniform_entry(0, fs), storage_entry(1, fs, true), storage_entry(2, fs, true), storage_entry(3, fs, true), storage_entry(4, fs, true), uniform_entry(5, fs), storage_entry(6, fs, true), storage_entry(7, fs, true)],
         });
         let disp_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("display"), bind_group_layouts: &[Some(&disp_bgl)], immediate_size: 0 });
         let disp_module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("display.wgsl"), source: wgpu::ShaderSource::Wgsl(shaders::display().into()) });
@@ -330,6 +340,7 @@ impl Renderer {
         let (_, profile_view, axes_view) = Self::make_profiles(&device, &queue, &[]);
         let (gpos, gnrm, accum, ref_accum) = Self::make_pixel_buffers(&device, 1, 1);
         let spec_accum = Self::make_spec_buffer(&device, 1, 1);
+        let auto_tiers = Self::make_tier_buffer(&device, 1, 1);
         let ltc_words = ltc.map(|t| t.gpu_words()).unwrap_or_else(|| vec![0.0; 4]);
         let ltc_buf = mk("ltc table", (ltc_words.len() * 4) as u64, st);
         queue.write_buffer(&ltc_buf, 0, bytemuck::cast_slice(&ltc_words));
@@ -357,6 +368,7 @@ impl Renderer {
             accum,
             ref_accum,
             spec_accum,
+            auto_tiers,
             ltc_buf,
             ltc_loaded,
             gloss_bgl,
@@ -412,6 +424,11 @@ impl Renderer {
     fn make_spec_buffer(device: &wgpu::Device, w: u32, h: u32) -> wgpu::Buffer {
         let st = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
         device.create_buffer(&wgpu::BufferDescriptor { label: Some("spec_accum"), size: (w as u64) * (h as u64) * 4, usage: st, mapped_at_creation: false })
+    }
+
+    fn make_tier_buffer(device: &wgpu::Device, w: u32, h: u32) -> wgpu::Buffer {
+        let st = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
+        device.create_buffer(&wgpu::BufferDescriptor { label: Some("auto tiers"), size: (w as u64) * (h as u64) * 4, usage: st, mapped_at_creation: false })
     }
 
     /// `auto`'s work lists for `cap` pixels per dispatch (shaders/auto.wgsl `AutoWork`).
@@ -694,6 +711,7 @@ impl Renderer {
         let (a, b, c, d) = Self::make_pixel_buffers(&self.device, w, h);
         (self.gpos, self.gnrm, self.accum, self.ref_accum) = (a, b, c, d);
         self.spec_accum = Self::make_spec_buffer(&self.device, w, h);
+        self.auto_tiers = Self::make_tier_buffer(&self.device, w, h);
         (self.width, self.height) = (w, h);
         self.gbuf_dirty = true;
         self.reset();
@@ -947,6 +965,7 @@ impl Renderer {
         let bg = self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("auto+ltc"), layout: &self.auto_ltc_bgl, entries: &e });
         let mut e = common;
         e.push(wgpu::BindGroupEntry { binding: 8, resource: self.auto_args.as_entire_binding() });
+        e.push(wgpu::BindGroupEntry { binding: 13, resource: self.auto_tiers.as_entire_binding() });
         let bg_args = self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("auto+ltc indirect size"), layout: &self.auto_bgl, entries: &e });
         let key = self.pipeline_key(m);
         let chunks = self.luminaire_groups();
@@ -1001,6 +1020,7 @@ impl Renderer {
             enc.clear_buffer(target, 0, None);
             if !reference {
                 enc.clear_buffer(&self.spec_accum, 0, None);
+                enc.clear_buffer(&self.auto_tiers, 0, None);
             }
             self.queue.submit([enc.finish()]);
         }
@@ -1018,6 +1038,7 @@ impl Renderer {
         if matches!(m, Method::Auto { .. }) {
             entries.push(wgpu::BindGroupEntry { binding: 7, resource: self.auto_work.as_entire_binding() });
             entries.push(wgpu::BindGroupEntry { binding: 8, resource: self.auto_args.as_entire_binding() });
+            entries.push(wgpu::BindGroupEntry { binding: 13, resource: self.auto_tiers.as_entire_binding() });
         }
         if gloss {
             entries.push(wgpu::BindGroupEntry { binding: 7, resource: self.ltc_buf.as_entire_binding() });
@@ -1122,6 +1143,7 @@ impl Renderer {
             View::Shaded => 0,
             View::Illuminance => 1,
             View::Difference => 2,
+            View::Tiers => 3,
         };
         let inv = |n: u32| if n > 0 { 1.0 / n as f32 } else { 0.0 };
         let du = DisplayU {
@@ -1145,6 +1167,7 @@ impl Renderer {
                 wgpu::BindGroupEntry { binding: 4, resource: self.lum_buf.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 5, resource: self.frame_buf.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 6, resource: self.spec_accum.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 7, resource: self.auto_tiers.as_entire_binding() },
             ],
         });
         let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("display") });
@@ -1206,6 +1229,7 @@ impl Renderer {
         enc.copy_buffer_to_buffer(&self.gpos, i * 16, &staging, 0, 16);
         enc.copy_buffer_to_buffer(&self.gnrm, i * 16, &staging, 16, 16);
         enc.copy_buffer_to_buffer(&self.accum, i * 4, &staging, 32, 4);
+        enc.copy_buffer_to_buffer(&self.auto_tiers, i * 4, &staging, 36, 4);
         self.queue.submit([enc.finish()]);
         let inv = if self.frames > 0 { 1.0 / self.frames as f32 } else { 0.0 };
         Ok(PixelRead { device: self.device.clone(), staging, inv })
@@ -1237,6 +1261,15 @@ impl Renderer {
     /// A per-pixel accumulator divided by its frame count (0 with no frames), row-major from the top.
     async fn read_mean(&self, buf: &wgpu::Buffer, frames: u32) -> Result<Vec<f32>, String> {
         self.read_mean_detached(buf, frames).finish().await
+    }
+
+    /// `auto`'s tiers per pixel of the last frame, row-major from the top row: (Gauss rules, near field,
+    /// clipped point) — how many luminaires each evaluated there (`shading::auto::Stats`: gauss4 +
+    /// gauss5, near, clipped); zeros for the other methods.
+    pub async fn read_auto_tiers(&self) -> Result<Vec<[u32; 3]>, String> {
+        let n = (self.width as u64) * (self.height as u64);
+        let bytes = self.read_buffer(&self.auto_tiers, n * 4).await?;
+        Ok(bytemuck::cast_slice::<u8, u32>(&bytes).iter().map(|&t| [t & 1023, (t >> 10) & 1023, (t >> 20) & 1023]).collect())
     }
 
     /// Specular luminance (cd/m²) per pixel of `cubature+ltc` (0 for the other methods), row-major from
@@ -1346,9 +1379,15 @@ pub struct PixelRead {
 impl PixelRead {
     /// (illuminance in lux, G-buffer point with w = reflectance or w < 0 for no surface, normal).
     pub async fn finish(self) -> Result<(f32, [f32; 4], [f32; 4]), String> {
+        self.finish_with_tiers().await.map(|(e, p, n, _)| (e, p, n))
+    }
+
+    /// [`PixelRead::finish`] and `auto`'s tiers there ([`Renderer::read_auto_tiers`]).
+    pub async fn finish_with_tiers(self) -> Result<(f32, [f32; 4], [f32; 4], [u32; 3]), String> {
         let raw = map_read(&self.device, &self.staging).await?;
         let f: &[f32] = bytemuck::cast_slice(&raw);
-        Ok((f[8] * self.inv, [f[0], f[1], f[2], f[3]], [f[4], f[5], f[6], f[7]]))
+        let t = f[9].to_bits();
+        Ok((f[8] * self.inv, [f[0], f[1], f[2], f[3]], [f[4], f[5], f[6], f[7]], [t & 1023, (t >> 10) & 1023, (t >> 20) & 1023]))
     }
 }
 

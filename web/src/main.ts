@@ -382,6 +382,16 @@ let hoverSeq = 0;
 function hover(clientX: number, clientY: number): void {
   const p = devicePx({ clientX, clientY });
   const seq = ++hoverSeq;
+  if ($<HTMLSelectElement>('view').value === 'tiers') {
+    // the tiers view: the lux and how many luminaires each of auto's tiers took there
+    (app!.pixelInfo(p.x, p.y) as Promise<string | null>).then((j) => {
+      if (seq !== hoverSeq) return;
+      const v = j ? (JSON.parse(j) as { lux: number; auto_tiers?: { gauss: number; near: number; clipped: number } }) : null;
+      const t = v?.auto_tiers;
+      $('lux').textContent = v ? `${formatLux(v.lux)}${t ? ` · Gauss rules ${t.gauss} · near field ${t.near} · clipped point ${t.clipped}` : ''}` : '';
+    }, () => {});
+    return;
+  }
   app!.illuminanceAt(p.x, p.y).then((lx: number) => {
     if (seq === hoverSeq) $('lux').textContent = lx >= 0 ? formatLux(lx) : '';
   }, () => {});
@@ -1040,14 +1050,21 @@ function showFrameError(a: App): void {
 function showLegend(): void {
   const el = $('legend');
   const view = $<HTMLSelectElement>('view').value;
-  if (!app || (view !== 'illuminance' && view !== 'difference')) {
+  if (!app || (view !== 'illuminance' && view !== 'difference' && view !== 'tiers')) {
     el.hidden = true;
     return;
   }
   el.hidden = false;
   const bar = $('legend-bar');
   const labels = $('legend-labels');
-  if (view === 'illuminance') {
+  if (view === 'tiers') {
+    // shaders/display.wgsl, tiers: each colour full at four luminaires, over a dim shaded picture
+    bar.style.background = 'linear-gradient(to right, rgb(90,90,90) 25%, rgb(0,200,0) 25% 50%, rgb(200,0,0) 50% 75%, rgb(0,0,200) 75%)';
+    const m = scene().method;
+    labels.textContent = /^auto/.test(m)
+      ? 'point light only · Gauss rules · near field · clipped point (luminaires per pixel, full at 4)'
+      : `tiers: ${m} evaluates every luminaire the same way; choose auto to see its choice`;
+  } else if (view === 'illuminance') {
     const st = colormapStops();
     const stops: string[] = [];
     for (let i = 0; i + 2 < st.length; i += 3) stops.push(`rgb(${[st[i], st[i + 1], st[i + 2]].map((v) => Math.round((v ?? 0) * 255)).join(',')})`);

@@ -299,6 +299,46 @@ test('a malformed file shows one [role=alert] naming it and changes nothing', as
   await context.close();
 });
 
+test('the tiers view shows where auto takes which method: green Gauss rules, the hover counts, a legend', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  await page.selectOption('#method', 'auto');
+  await settle(page);
+  const shaded = await canvasPixels(page);
+  await page.selectOption('#view', 'tiers');
+  await settle(page);
+  const img = await canvasPixels(page);
+  assert.ok(meanAbsDiff(shaded, img) > 0.05, 'the tiers view looks like the shaded one');
+  let green = 0;
+  for (let i = 0; i < img.width * img.height; i++) {
+    const [r, g, b] = [img.rgba[4 * i], img.rgba[4 * i + 1], img.rgba[4 * i + 2]];
+    if (g > r + 60 && g > b + 60) green++;
+  }
+  assert.ok(green > 0.2 * img.width * img.height, `only ${green} green pixels: auto takes Gauss rules over most of the office at 1 %`);
+  assert.equal(await page.locator('#legend').isHidden(), false);
+  assert.match(await page.locator('#legend-labels').textContent(), /^point light only · Gauss rules · near field · clipped point/);
+  // App.pixelInfo says how many luminaires each tier took; the hover shows it
+  const dev = await page.evaluate(() => { const c = document.getElementById('viewport'); return [c.width >> 1, Math.round(c.height * 0.8)]; });
+  const info = JSON.parse(await page.evaluate(([x, y]) => window.polylight.app().pixelInfo(x, y), dev));
+  assert.ok(info.auto_tiers && info.auto_tiers.gauss + info.auto_tiers.near + info.auto_tiers.clipped > 0, `pixel info ${JSON.stringify(info)}`);
+  const css = await page.evaluate(([x, y]) => { const c = document.getElementById('viewport'); const r = c.getBoundingClientRect(); return [r.left + (x * r.width) / c.width, r.top + (y * r.height) / c.height]; }, dev);
+  await page.mouse.move(css[0], css[1]);
+  await page.waitForFunction(() => /Gauss rules \d+ · near field \d+ · clipped point \d+/.test(document.getElementById('lux').textContent));
+  // a method that chooses nothing: the legend says so, no colour
+  await page.selectOption('#method', 'cubature');
+  await settle(page);
+  assert.match(await page.locator('#legend-labels').textContent(), /cubature evaluates every luminaire the same way/);
+  const flat = await canvasPixels(page);
+  let coloured = 0;
+  for (let i = 0; i < flat.width * flat.height; i++) {
+    const [r, g, b] = [flat.rgba[4 * i], flat.rgba[4 * i + 1], flat.rgba[4 * i + 2]];
+    if (Math.max(r, g, b) - Math.min(r, g, b) > 30) coloured++;
+  }
+  assert.ok(coloured < 0.01 * flat.width * flat.height, `${coloured} coloured pixels with cubature`);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('switching #method changes the picture', async () => {
   const { page, context, errors } = await openApp(env);
   await settle(page);
