@@ -80,7 +80,7 @@ fn quick_bench_outputs_are_complete_and_finite() {
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
     assert_eq!(&header[..13], &FIELDS[..]);
     assert_eq!(lines.count(), rows.len());
-    for png in ["error_vs_time_cpu.png", "error_vs_time_gpu.png", "difference_near_field.png", "sweep_distance.png", "sweep_angle.png", "error_vs_time_glossy_cpu.png", "error_vs_time_glossy_gpu.png"] {
+    for png in ["error_vs_time_cpu.png", "error_vs_time_gpu.png", "difference_near_field.png", "sweep_distance.png", "sweep_angle.png", "error_vs_time_glossy_cpu.png", "error_vs_time_glossy_gpu.png", "auto_tiers.png"] {
         let b = std::fs::read(out.join(png)).unwrap_or_default();
         assert!(b.len() > 1000 && b.starts_with(b"\x89PNG"), "{png} missing or empty");
     }
@@ -88,6 +88,11 @@ fn quick_bench_outputs_are_complete_and_finite() {
     assert!(md.contains("polylight bench --quick") && md.contains("llvmpipe") || md.contains("GPU adapter: **"), "report without provenance");
     assert!(md.contains("Time ratio `cubature+ltc` / `point`") && md.contains("× in office-glossy at 64×36 (× cubature: "), "report without the glossy time ratio");
     assert!(md.contains("`auto+ltc` (") && md.contains("× in office-glossy at 64×36 (× cubature+ltc: "), "report without auto+ltc's time ratio");
+    // where auto spends its time: its tiers (--quick: in the office), a row per auto tolerance, the Gauss rules in use
+    assert!(md.contains("## Where `auto` spends its time: its tiers in office (64×36)") && md.contains("![auto's tiers](./auto_tiers.png)"), "report without auto's tiers");
+    let tiers = md.split("## Where `auto` spends its time").nth(1).unwrap_or("");
+    let gauss: f64 = tiers.lines().find(|l| l.starts_with("| `auto` | ")).and_then(|l| l.split('|').nth(2)).and_then(|v| v.trim().parse().ok()).expect("no auto row in the tiers table");
+    assert!(gauss > 0.5, "auto takes Gauss rules for {gauss} luminaires per pixel in the office");
     let sw: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("sweeps.json")).unwrap()).unwrap();
     for c in sw["distance"].as_array().unwrap().iter().chain(sw["angle"].as_array().unwrap()) {
         assert!(c["rel"].as_array().unwrap().iter().all(|v| v.as_f64().is_some_and(|x| x.is_finite())), "{c}");

@@ -248,6 +248,41 @@ pub fn difference_tiles(title: &str, gw: usize, gh: usize, tiles: &[(String, Vec
     Some(pm)
 }
 
+/// Rendered frames (RGBA8 of `size` each) side by side under a title, each under its label (lines
+/// split at '\n'); a column is as wide as its frame or its longest label line.
+pub fn image_strip(title: &str, size: (u32, u32), imgs: &[&[u8]], labels: &[String]) -> Option<Pixmap> {
+    let (iw, ih) = size;
+    let lines: Vec<Vec<String>> = (0..imgs.len()).map(|k| labels.get(k).map(|l| l.to_uppercase().split('\n').map(str::to_string).collect()).unwrap_or_default()).collect();
+    let nl = lines.iter().map(|l| l.len()).max().unwrap_or(0) as u32;
+    let lh = text_height(1) + 4;
+    let cols: Vec<u32> = lines.iter().map(|l| l.iter().map(|t| text_width(t, 1)).max().unwrap_or(0).max(iw)).collect();
+    let top = 30 + nl * lh;
+    let w = (cols.iter().map(|c| c + 20).sum::<u32>() + 20).max(text_width(title, 1) + 40);
+    let h = top + ih + 20;
+    let mut pm = Pixmap::new(w, h)?;
+    pm.fill(Color::from_rgba8(250, 250, 250, 255));
+    draw_text(&mut pm, title, 20.0, 10.0, 1, DARK);
+    let mut x0 = 20u32;
+    for (k, img) in imgs.iter().enumerate() {
+        for (j, t) in lines[k].iter().enumerate() {
+            draw_text(&mut pm, t, x0 as f32, (28 + j as u32 * lh) as f32, 1, DARK);
+        }
+        let data = pm.data_mut();
+        for y in 0..ih {
+            for x in 0..iw {
+                let s = ((y * iw + x) * 4) as usize;
+                let d = (((y + top) * w + x0 + x) * 4) as usize;
+                if let (Some(src), true) = (img.get(s..s + 4), d + 4 <= data.len()) {
+                    data[d..d + 3].copy_from_slice(&src[..3]);
+                    data[d + 3] = 255;
+                }
+            }
+        }
+        x0 += cols[k] + 20;
+    }
+    Some(pm)
+}
+
 /// Chart (c): one panel per method, relative error (log) against the abscissa (log distance / size,
 /// or linear angle), one curve per luminaire; shaded: where any luminaire's error exceeds 10 % (red)
 /// and where a method returned 0 under a lit reference (clamped: grey).

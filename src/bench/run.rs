@@ -162,6 +162,13 @@ struct Ctx {
     glossy_nf: Vec<(String, Vec<glossy::Split>)>,
     /// The glossy rooms' reference and twin checks.
     glossy_gpu: Vec<GlossyCheck>,
+    /// `auto`'s tiers view of `office-24` (`--quick`: `office`) at the first size, per tolerance:
+    /// (method label, RGBA8, the mean luminaires per surface pixel by (Gauss rules, near field,
+    /// clipped point)); the room and the size.
+    tiers: Vec<(String, Vec<u8>, [f64; 3])>,
+    tiers_room: String,
+    tiers_lums: usize,
+    tiers_size: (u32, u32),
 }
 
 /// What the glossy rooms' report states about the GPU `specular-reference` it compares against.
@@ -452,6 +459,24 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: 
             let (_, t) = timed_eval(*m, &lums, &pts, if quick { 0.0 } else { 0.05 });
             acc.push((sets::errors(&v, &refs), (pts.len() * lums.len()) as f64 / t.max(1e-12)));
         }
+        // where `auto` spends its time (the tiers view), in the many-luminaire room (the only one of --quick)
+        if room.name == "office-24" || (quick && room.name == "office") {
+            for m in methods.iter().filter(|m| matches!(m, Method::Auto { .. })) {
+                r.set_method(*m);
+                r.reset();
+                r.accumulate(1)?;
+                let t = pollster::block_on(r.read_auto_tiers())?;
+                let surf: Vec<&[u32; 3]> = t.iter().zip(&gp).filter(|(_, g)| g[3] >= 0.0).map(|(t, _)| t).collect();
+                let n = surf.len().max(1) as f64;
+                let mean = |k: usize| surf.iter().map(|t| t[k] as f64).sum::<f64>() / n;
+                let p = crate::gpu::DisplayParams { view: crate::gpu::View::Tiers, exposure: room.scene.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0 };
+                let img = pollster::block_on(r.draw_to_rgba8(&p))?;
+                cx.tiers.push((m.label(), img, [mean(0), mean(1), mean(2)]));
+                cx.tiers_size = (w0, h0);
+                cx.tiers_room = room.name.clone();
+                cx.tiers_lums = room.scene.luminaires.len();
+            }
+        }
         for (si, &(w, h)) in sizes.iter().enumerate() {
             // the many-luminaire room at the first size only (it is the auto-vs-point comparison)
             if room.name != "office" && si > 0 {
@@ -719,7 +744,7 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
     let t_start = Instant::now();
     let root = repo_root();
     std::fs::create_dir_all(&o.out).map_err(|e| format!("{}: {e}", o.out.display()))?;
-    let mut cx = Ctx { adapter: "none".into(), date: utc_now(), commit: git_commit(&root), rows: Vec::new(), notes: Vec::new(), glossy_nf: Vec::new(), glossy_gpu: Vec::new() };
+    let mut cx = Ctx { adapter: "none".into(), date: utc_now(), commit: git_commit(&root), rows: Vec::new(), notes: Vec::new(), glossy_nf: Vec::new(), glossy_gpu: Vec::new(), tiers: Vec::new(), tiers_room: String::new(), tiers_lums: 0, tiers_size: (0, 0) };
     let methods = bench_methods();
     let (mut phs, notes) = sets::load_photometries(&root);
     for n in notes {
@@ -852,6 +877,14 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
         charts::difference_tiles(&format!("NEAR FIELD: {hname}, PLANE {:.0} CM BELOW, {:.2} M SQUARE; (E-EREF)/EREF", hgt * 100.0, 1.5 * d), gw, gw, &tiles, 0.5),
         &o.out.join("difference_near_field.png"),
     )?;
+
+    // auto's tiers in office-24, side by side
+    if !cx.tiers.is_empty() {
+        let labels: Vec<String> = cx.tiers.iter().map(|(l, _, m)| format!("{l}\nGAUSS RULES {:.2}\nNEAR FIELD {:.3}\nCLIPPED POINT {:.3}", m[0], m[1], m[2])).collect();
+        let imgs: Vec<&[u8]> = cx.tiers.iter().map(|(_, i, _)| i.as_slice()).collect();
+        let title = format!("TIERS OF AUTO, {}: GREEN GAUSS RULES, RED NEAR FIELD, BLUE CLIPPED POINT (LUMINAIRES PER PIXEL)", cx.tiers_room.to_uppercase());
+        write_png(charts::image_strip(&title, cx.tiers_size, &imgs, &labels), &o.out.join("auto_tiers.png"))?;
+    }
 
     // Chart (a): error against time
     let labels_all: Vec<String> = methods.iter().map(|m| m.label()).collect();
@@ -1159,6 +1192,14 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
     s += "![distance sweep](./sweep_distance.png)\n\n![angle sweep](./sweep_angle.png)\n\n";
     s += "## Error against time\n\n![CPU](./error_vs_time_cpu.png)\n\n![GPU](./error_vs_time_gpu.png)\n\n";
     s += &format!("## Difference images, hardest near-field case ({hardest})\n\n![difference](./difference_near_field.png)\n\n");
+    if !cx.tiers.is_empty() {
+        s += &format!("## Where `auto` spends its time: its tiers in {} ({}×{})\n\n", cx.tiers_room, cx.tiers_size.0, cx.tiers_size.1);
+        s += "The tiers view (`polylight render --method auto --view tiers`, the page's *tiers*): per pixel, over a dim picture, green for the luminaires a Gauss rule (gauss4, gauss5) took, red for the near field (cubature-adaptive), blue for the clipped point, each full at four luminaires; grey where every luminaire was a point light or culled.\n\n![auto's tiers](./auto_tiers.png)\n\n| method | Gauss rules | near field | clipped point |\n|---|---|---|---|\n";
+        for (l, _, m) in &cx.tiers {
+            s += &format!("| `{l}` | {:.3} | {:.3} | {:.3} |\n", m[0], m[1], m[2]);
+        }
+        s += &format!("\n(luminaires per surface pixel, of {})\n\n", cx.tiers_lums);
+    }
     if !cx.notes.is_empty() {
         s += "## Notes\n\n";
         for n in &cx.notes {
