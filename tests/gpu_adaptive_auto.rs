@@ -49,9 +49,8 @@ fn check(m: Method, cpu: &dyn Fn(&Scene, glam::DVec3, glam::DVec3) -> f64) -> (f
     check_in(&near_scene(), None, m, cpu)
 }
 
-/// One 96 × 72 frame of `m` in scene `s` (in bands of `band` pixels when given): its illuminance and
-/// its G-buffer (world points, normals).
-fn gpu_frame(s: &Scene, band: Option<u32>, m: Method) -> (Vec<f32>, Vec<[f32; 4]>, Vec<[f32; 4]>) {
+/// A renderer that has drawn one 96 × 72 frame of `m` in scene `s` (in bands of `band` pixels when given).
+fn gpu_rendered(s: &Scene, band: Option<u32>, m: Method) -> polylight::gpu::Renderer {
     let mut r = renderer();
     if let Some(b) = band {
         r.set_band_pixels(b);
@@ -60,6 +59,13 @@ fn gpu_frame(s: &Scene, band: Option<u32>, m: Method) -> (Vec<f32>, Vec<[f32; 4]
     r.set_scene(s).unwrap();
     r.set_method(m);
     r.accumulate(1).unwrap();
+    r
+}
+
+/// One 96 × 72 frame of `m` in scene `s` (in bands of `band` pixels when given): its illuminance and
+/// its G-buffer (world points, normals).
+fn gpu_frame(s: &Scene, band: Option<u32>, m: Method) -> (Vec<f32>, Vec<[f32; 4]>, Vec<[f32; 4]>) {
+    let r = gpu_rendered(s, band, m);
     let e = pollster::block_on(r.read_illuminance()).unwrap();
     let (gp, gn) = pollster::block_on(r.read_gbuffer()).unwrap();
     (e, gp, gn)
@@ -480,14 +486,7 @@ fn tiers_view_counts_match_cpu() {
     for (s, name, band) in [(&office, "auto", None), (&office, "auto:50", None), (&near, "auto:10", Some(96 * 16))] {
         let m = Method::parse(name).unwrap();
         let tol = m.auto_tolerance().unwrap();
-        let mut r = renderer();
-        if let Some(b) = band {
-            r.set_band_pixels(b);
-        }
-        r.resize(96, 72).unwrap();
-        r.set_scene(s).unwrap();
-        r.set_method(m);
-        r.accumulate(1).unwrap();
+        let mut r = gpu_rendered(s, band, m);
         let tiers = pollster::block_on(r.read_auto_tiers()).unwrap();
         let (gp, gn) = pollster::block_on(r.read_gbuffer()).unwrap();
         let lums: Vec<_> = s.luminaires.iter().map(|l| (&l.luminaire, l.dimming)).collect();

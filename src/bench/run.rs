@@ -459,24 +459,6 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: 
             let (_, t) = timed_eval(*m, &lums, &pts, if quick { 0.0 } else { 0.05 });
             acc.push((sets::errors(&v, &refs), (pts.len() * lums.len()) as f64 / t.max(1e-12)));
         }
-        // where `auto` spends its time (the tiers view), in the many-luminaire room (the only one of --quick)
-        if room.name == "office-24" || (quick && room.name == "office") {
-            for m in methods.iter().filter(|m| matches!(m, Method::Auto { .. })) {
-                r.set_method(*m);
-                r.reset();
-                r.accumulate(1)?;
-                let t = pollster::block_on(r.read_auto_tiers())?;
-                let surf: Vec<&[u32; 3]> = t.iter().zip(&gp).filter(|(_, g)| g[3] >= 0.0).map(|(t, _)| t).collect();
-                let n = surf.len().max(1) as f64;
-                let mean = |k: usize| surf.iter().map(|t| t[k] as f64).sum::<f64>() / n;
-                let p = crate::gpu::DisplayParams { view: crate::gpu::View::Tiers, exposure: room.scene.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0 };
-                let img = pollster::block_on(r.draw_to_rgba8(&p))?;
-                cx.tiers.push((m.label(), img, [mean(0), mean(1), mean(2)]));
-                cx.tiers_size = (w0, h0);
-                cx.tiers_room = room.name.clone();
-                cx.tiers_lums = room.scene.luminaires.len();
-            }
-        }
         for (si, &(w, h)) in sizes.iter().enumerate() {
             // the many-luminaire room at the first size only (it is the auto-vs-point comparison)
             if room.name != "office" && si > 0 {
@@ -506,7 +488,40 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: 
             }
         }
     }
-    gpu_glossy(cx, &mut r, qs.as_ref(), glossy_rooms, sizes, quick, frames_opt, log)
+    gpu_glossy(cx, &mut r, qs.as_ref(), glossy_rooms, sizes, quick, frames_opt, log)?;
+    auto_tiers_images(cx, &mut r, rooms, sizes[0])
+}
+
+/// Where `auto` spends its time: its tiers view (`View::Tiers`) of office-24 (`--quick`: the office,
+/// its only room) at the first size, per `auto` tolerance of the bench, into `cx.tiers`. After every
+/// timing: on lavapipe (Mesa 22.3.6) an offscreen draw (`draw_to_rgba8`) made the timestamp readings
+/// of later one- and three-pass frames read near zero (`point` 0.07 ms instead of 15 ms in
+/// office-glossy at 512×288; `auto+ltc`'s many passes unaffected), measured with this block before
+/// the glossy rooms.
+fn auto_tiers_images(cx: &mut Ctx, r: &mut Renderer, rooms: &[GpuRoom], (w0, h0): (u32, u32)) -> Result<(), String> {
+    let Some(room) = rooms.iter().find(|r| r.name == "office-24").or(rooms.first()) else { return Ok(()) };
+    r.resize(w0, h0)?;
+    r.set_scene(&room.scene)?;
+    r.set_method(Method::Point);
+    r.reset();
+    r.accumulate(1)?;
+    let (gp, _) = pollster::block_on(r.read_gbuffer())?;
+    for m in bench_methods().iter().filter(|m| matches!(m, Method::Auto { .. })) {
+        r.set_method(*m);
+        r.reset();
+        r.accumulate(1)?;
+        let t = pollster::block_on(r.read_auto_tiers())?;
+        let surf: Vec<&[u32; 3]> = t.iter().zip(&gp).filter(|(_, g)| g[3] >= 0.0).map(|(t, _)| t).collect();
+        let n = surf.len().max(1) as f64;
+        let mean = |k: usize| surf.iter().map(|t| t[k] as f64).sum::<f64>() / n;
+        let p = crate::gpu::DisplayParams { view: crate::gpu::View::Tiers, exposure: room.scene.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0 };
+        let img = pollster::block_on(r.draw_to_rgba8(&p))?;
+        cx.tiers.push((m.label(), img, [mean(0), mean(1), mean(2)]));
+    }
+    cx.tiers_size = (w0, h0);
+    cx.tiers_room = room.name.clone();
+    cx.tiers_lums = room.scene.luminaires.len();
+    Ok(())
 }
 
 /// Per pixel luminance towards the camera (cd/m²) of the renderer's current accumulation: ρE/π with
