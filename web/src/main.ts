@@ -462,12 +462,12 @@ function stepEdit(redo: boolean): void {
   if (snap === null) return;
   try {
     app.setScene(withViewOf(snap, app.sceneJson()));
+    clearAlert();
   } catch (e) {
     showAlert(`cannot ${redo ? 'redo' : 'undo'}: ${errText(e)}`);
   }
   edits.settle(app.sceneJson());
   if (selectedLum >= app.luminaireCount()) selectedLum = -1;
-  clearAlert();
   syncRoomInputs();
   syncSelection();
   changed();
