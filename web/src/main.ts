@@ -1274,10 +1274,13 @@ async function setSceneJson(json: string): Promise<void> {
 }
 
 window.addEventListener('hashchange', () => {
-  const json = sceneFromHash(location.hash);
-  if (!app || !json || json === app.sceneJson()) return;
+  const linked = sceneFromHash(location.hash);
+  if (!app || !linked || linked === app.sceneJson()) return;
+  // (as at start-up: luminaires of files this browser lacks are left out, with one message)
+  const { json, missing } = sceneForLibrary(linked);
   setSceneJson(json).then(() => {
-    clearAlert();
+    if (missing) showAlert(`scene: ${missing}`);
+    else clearAlert();
     selectedLum = -1;
     syncRoomInputs();
     syncSelection();

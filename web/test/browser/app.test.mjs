@@ -553,6 +553,12 @@ test('the scene travels in the URL hash, and library and scene persist across re
   const hash = '#scene=' + Buffer.from(JSON.stringify(scene)).toString('base64url');
   await page.goto(env.url + hash);
   await page.waitForFunction(() => window.polylight?.ready && window.polylight.app()?.luminaireCount() === 1);
+  // a link changed while the page is open (hashchange) loads too; a luminaire of a file this browser
+  // lacks is left out with one message, as at start-up
+  const linked = { ...scene, luminaires: [...scene.luminaires, { ...scene.luminaires[0], photometry: 'nowhere.ies', position: [2, 2, scene.room.size[2] - 0.01] }, { ...scene.luminaires[0], position: [3, 2, scene.room.size[2] - 0.01] }] };
+  await page.evaluate((h) => { location.hash = h; }, '#scene=' + Buffer.from(JSON.stringify(linked)).toString('base64url'));
+  await page.waitForFunction(() => window.polylight.app().luminaireCount() === 2);
+  await page.waitForFunction(() => document.getElementById('alert').textContent.startsWith('scene: 1 of 3 luminaires left out: nowhere.ies'));
   // the user's file and the scene survive a reload (IndexedDB)
   await page.setInputFiles('#file-input', { name: 'soft_arrow.ies', mimeType: 'application/octet-stream', buffer: readData('soft_arrow.ies') });
   await page.waitForSelector('[data-luminaire="soft_arrow.ies"]');
@@ -561,7 +567,7 @@ test('the scene travels in the URL hash, and library and scene persist across re
   await page.goto(env.url);
   await page.waitForFunction(() => window.polylight?.ready && window.polylight.frames > 0);
   assert.equal(await page.locator('[data-luminaire="soft_arrow.ies"]').count(), 1);
-  assert.equal(await lumCount(page), 2);
+  assert.equal(await lumCount(page), 3, 'the linked scene\'s two luminaires and the placed file');
   // clearing forgets both
   await page.click('#clear');
   await page.waitForFunction(() => window.polylight?.ready && window.polylight.frames > 0 && !document.querySelector('[data-luminaire="soft_arrow.ies"]'));
