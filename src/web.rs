@@ -632,20 +632,7 @@ impl App {
             }
         };
         let target = frame.texture.create_view(&Default::default());
-        let view = match self.view.as_str() {
-            "illuminance" => View::Illuminance,
-            "difference" => View::Difference,
-            "tiers" => View::Tiers,
-            _ => View::Shaded,
-        };
-        let p = DisplayParams {
-            view,
-            exposure: (self.scene.exposure * 2f64.powf(self.exposure_stops)) as f32,
-            lux_scale: self.lux_scale(),
-            diff_scale: self.diff_scale,
-            diff_floor_lux: (1e-3 * self.auto_lux_scale()).max(1e-6),
-        };
-        let split_px = if self.view == "split" { (self.split * self.gpu.config.width as f32).max(1.0) } else { 0.0 };
+        let (p, split_px) = self.display_params();
         self.renderer.draw_split(&target, &p, split_px);
         self.renderer.queue().present(frame);
         let (frames, ref_frames) = self.renderer.frames();
@@ -825,6 +812,19 @@ impl App {
         })
     }
 
+    /// The picture as the canvas shows it — the current view, exposure and split, at the render
+    /// size, without the overlays — as a Promise of RGBA8 bytes (`width × height × 4`, rows from the
+    /// top; the page's *picture PNG*). Draw a frame first (`render`).
+    #[wasm_bindgen(js_name = snapshot)]
+    pub fn snapshot(&self) -> js_sys::Promise {
+        let (p, split_px) = self.display_params();
+        let read = self.renderer.snapshot_detached(&p, split_px);
+        wasm_bindgen_futures::future_to_promise(async move {
+            let rgba = read.finish().await.map_err(|e| JsValue::from(JsError::new(&e)))?;
+            Ok(js_sys::Uint8Array::from(rgba.as_slice()).into())
+        })
+    }
+
     /// "Nice" scale bound (1, 2 or 5 × 10^k) at least `v`.
     #[wasm_bindgen(js_name = niceCeil)]
     pub fn nice_ceil(v: f64) -> f64 {
@@ -961,6 +961,25 @@ impl App {
         self.renderer.set_method(scene.method);
         self.scene = scene;
         Ok(())
+    }
+
+    /// The display settings of the current view and the split position in pixels (0: no split).
+    fn display_params(&self) -> (DisplayParams, f32) {
+        let view = match self.view.as_str() {
+            "illuminance" => View::Illuminance,
+            "difference" => View::Difference,
+            "tiers" => View::Tiers,
+            _ => View::Shaded,
+        };
+        let p = DisplayParams {
+            view,
+            exposure: (self.scene.exposure * 2f64.powf(self.exposure_stops)) as f32,
+            lux_scale: self.lux_scale(),
+            diff_scale: self.diff_scale,
+            diff_floor_lux: (1e-3 * self.auto_lux_scale()).max(1e-6),
+        };
+        let split_px = if self.view == "split" { (self.split * self.gpu.config.width as f32).max(1.0) } else { 0.0 };
+        (p, split_px)
     }
 
     fn edit_luminaire(&mut self, i: usize, f: impl FnOnce(&mut Value)) -> Result<(), JsError> {

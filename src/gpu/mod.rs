@@ -1328,6 +1328,13 @@ impl Renderer {
     /// Renders the display pass into an offscreen texture of the target format and returns its
     /// pixels, 4 bytes per pixel, rows from the top (the target format must be 4 bytes per texel).
     pub async fn draw_to_rgba8(&self, p: &DisplayParams) -> Result<Vec<u8>, String> {
+        self.snapshot_detached(p, 0.0).finish().await
+    }
+
+    /// Draws the display pass (as [`Renderer::draw_split`], `split_px` > 0 for the split view) into an
+    /// offscreen texture of the renderer's size and queues its copy now; [`Snapshot::finish`] returns
+    /// RGBA8 rows from the top without borrowing the renderer (the browser's *picture PNG*).
+    pub fn snapshot_detached(&self, p: &DisplayParams, split_px: f32) -> Snapshot {
         let (w, h) = (self.width, self.height);
         let tex = self.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("offscreen"),
@@ -1340,7 +1347,7 @@ impl Renderer {
             view_formats: &[],
         });
         let view = tex.create_view(&Default::default());
-        self.draw(&view, p);
+        self.draw_split(&view, p, split_px);
         let row = (w * 4).div_ceil(256) * 256;
         let staging = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("offscreen readback"),
@@ -1355,17 +1362,8 @@ impl Renderer {
             wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
         );
         self.queue.submit([enc.finish()]);
-        let raw = map_read(&self.device, &staging).await?;
-        let mut out = Vec::with_capacity((w * h * 4) as usize);
-        for y in 0..h as usize {
-            out.extend_from_slice(&raw[y * row as usize..y * row as usize + (w * 4) as usize]);
-        }
-        if matches!(self.target_format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb) {
-            for px in out.chunks_exact_mut(4) {
-                px.swap(0, 2);
-            }
-        }
-        Ok(out)
+        let bgra = matches!(self.target_format, wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb);
+        Snapshot { device: self.device.clone(), staging, width: w, height: h, row, bgra }
     }
 }
 
@@ -1388,6 +1386,34 @@ impl PixelRead {
         let f: &[f32] = bytemuck::cast_slice(&raw);
         let t = f[9].to_bits();
         Ok((f[8] * self.inv, [f[0], f[1], f[2], f[3]], [f[4], f[5], f[6], f[7]], [t & 1023, (t >> 10) & 1023, (t >> 20) & 1023]))
+    }
+}
+
+/// A queued picture readback ([`Renderer::snapshot_detached`]).
+pub struct Snapshot {
+    device: wgpu::Device,
+    staging: wgpu::Buffer,
+    pub width: u32,
+    pub height: u32,
+    row: u32,
+    bgra: bool,
+}
+
+impl Snapshot {
+    /// RGBA8, rows from the top, `width` × `height` × 4 bytes.
+    pub async fn finish(self) -> Result<Vec<u8>, String> {
+        let raw = map_read(&self.device, &self.staging).await?;
+        let (w, h, row) = (self.width as usize, self.height as usize, self.row as usize);
+        let mut out = Vec::with_capacity(w * h * 4);
+        for y in 0..h {
+            out.extend_from_slice(&raw[y * row..y * row + w * 4]);
+        }
+        if self.bgra {
+            for px in out.chunks_exact_mut(4) {
+                px.swap(0, 2);
+            }
+        }
+        Ok(out)
     }
 }
 

@@ -764,6 +764,7 @@ function wireControls(): void {
   });
   $('wp-csv').addEventListener('click', () => workplane(true));
   $('download').addEventListener('click', () => download('scene.json', app!.sceneJson(), 'application/json'));
+  $('save-image').addEventListener('click', () => { void savePicture(); });
   $('clear').addEventListener('click', () => {
     store.clearAll().then(() => location.assign(location.pathname), (e: unknown) => showAlert(`cannot clear saved data: ${errText(e)}`));
   });
@@ -867,12 +868,35 @@ function drawOverlay(): void {
   }
 }
 
-function download(name: string, text: string, type: string): void {
+function download(name: string, data: string | Blob, type: string): void {
   const a = document.createElement('a');
-  a.href = URL.createObjectURL(new Blob([text], { type }));
+  a.href = URL.createObjectURL(typeof data === 'string' ? new Blob([data], { type }) : data);
   a.download = name;
   a.click();
   setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+}
+
+/** *picture PNG*: the picture at its render size (App.snapshot: the view as drawn, without the page's
+ * overlays), with the work plane's isolux lines and grid when they are shown. */
+async function savePicture(): Promise<void> {
+  if (!app) return;
+  try {
+    const [w, h] = [canvas.width, canvas.height];
+    const rgba = await (app.snapshot() as Promise<Uint8Array>);
+    if (rgba.length !== w * h * 4) throw new Error(`the picture is ${rgba.length} bytes, not ${w} × ${h} × 4 (resized meanwhile: try again)`);
+    const c = document.createElement('canvas');
+    c.width = w;
+    c.height = h;
+    const g = c.getContext('2d');
+    if (!g) throw new Error('no 2-D canvas');
+    g.putImageData(new ImageData(new Uint8ClampedArray(rgba), w, h), 0, 0);
+    if ($<HTMLInputElement>('wp-show').checked && wpResult) g.drawImage($<HTMLCanvasElement>('overlay'), 0, 0, w, h);
+    const blob = await new Promise<Blob | null>((r) => c.toBlob(r, 'image/png'));
+    if (!blob) throw new Error('the PNG could not be encoded');
+    download('polylight.png', blob, 'image/png');
+  } catch (e) {
+    showAlert(`picture not saved: ${errText(e)}`);
+  }
 }
 
 // ---------- size, progressive resolution, loop, device loss ----------

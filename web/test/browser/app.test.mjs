@@ -2,7 +2,8 @@
 // `npm test` builds the app (web/build.sh) first; the harness serves it with web/serve.sh.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
-import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, readData, box, toCss, seen, shadeSum, luxAt, polylightBin, ROOT } from './harness.mjs';
+import { start, openApp, settle, canvasPixels, meanLuma, meanAbsDiff, readData, box, toCss, seen, shadeSum, luxAt, polylightBin, ROOT, decodePng } from './harness.mjs';
+import { readFileSync } from 'node:fs';
 import { execFileSync } from 'node:child_process';
 import { join } from 'node:path';
 import { basename } from 'node:path';
@@ -335,6 +336,39 @@ test('the tiers view shows where auto takes which method: green Gauss rules, the
     if (Math.max(r, g, b) - Math.min(r, g, b) > 30) coloured++;
   }
   assert.ok(coloured < 0.01 * flat.width * flat.height, `${coloured} coloured pixels with cubature`);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('picture PNG downloads the picture at its render size, as the canvas shows it, in the current view', async () => {
+  const { page, context, errors } = await openApp(env);
+  await settle(page);
+  const save = async () => {
+    const [d] = await Promise.all([page.waitForEvent('download'), page.click('#save-image')]);
+    assert.equal(d.suggestedFilename(), 'polylight.png');
+    return decodePng(readFileSync(await d.path()));
+  };
+  const size = await page.evaluate(() => { const c = document.getElementById('viewport'); return [c.width, c.height]; });
+  const shaded = await save();
+  assert.deepEqual([shaded.width, shaded.height], size);
+  // what the canvas shows (its screenshot, when the canvas is drawn 1:1)
+  // what the canvas shows (its screenshot, the render size scaled to the CSS size): 8 × 5 blocks alike
+  const shown = await canvasPixels(page);
+  let worst = 0;
+  for (let j = 0; j < 5; j++) {
+    for (let i = 0; i < 8; i++) {
+      const a = meanLuma(shaded, (i * shaded.width) / 8, (j * shaded.height) / 5, ((i + 1) * shaded.width) / 8, ((j + 1) * shaded.height) / 5);
+      const b = meanLuma(shown, (i * shown.width) / 8, (j * shown.height) / 5, ((i + 1) * shown.width) / 8, ((j + 1) * shown.height) / 5);
+      worst = Math.max(worst, Math.abs(a - b));
+    }
+  }
+  console.log(`picture PNG ${size.join('×')} (canvas shown at ${shown.width}×${shown.height}): blocks differ by at most ${worst.toFixed(2)} of 255`);
+  assert.ok(worst < 4, `the PNG differs from the canvas by ${worst.toFixed(2)} in a block`);
+  assert.ok(meanLuma(shaded, 0, 0, shaded.width, shaded.height) > 10, 'a black picture');
+  await page.selectOption('#view', 'illuminance');
+  await settle(page);
+  const fc = await save();
+  assert.ok(meanAbsDiff(shaded, fc) > 5, 'the illuminance view saved as the shaded one');
   assert.deepEqual(errors, []);
   await context.close();
 });
