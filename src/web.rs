@@ -764,6 +764,22 @@ impl App {
         })
     }
 
+    /// Luminaire `i`'s share of the illuminance (lux, × its dimming) at the world point (x, y, z) of a
+    /// surface with normal (nx, ny, nz), by the scene's method on the CPU (`shading::illuminance`, what
+    /// `polylight shade` answers for that luminaire alone): the hover read-out's share of the selected
+    /// luminaire. A bad index or a non-finite point or normal is one error.
+    #[wasm_bindgen(js_name = luminaireIlluminance)]
+    #[allow(clippy::too_many_arguments)]
+    pub fn luminaire_illuminance(&self, i: usize, x: f64, y: f64, z: f64, nx: f64, ny: f64, nz: f64) -> Result<f64, JsError> {
+        let n = self.scene.luminaires.len();
+        let l = self.scene.luminaires.get(i).ok_or_else(|| no_such_luminaire(i, n))?;
+        let (p, nn) = (DVec3::new(x, y, z), DVec3::new(nx, ny, nz));
+        if !(p.is_finite() && nn.is_finite()) {
+            return Err(js_err(format!("luminaireIlluminance: the point ({x}, {y}, {z}) and normal ({nx}, {ny}, {nz}) must be finite")));
+        }
+        Ok(l.dimming * crate::shading::illuminance(self.scene.method, &l.luminaire, p, nn))
+    }
+
     /// A Promise of the lux at pixel (px, py), or −1 where no surface is seen (see [`App::pixel_info`]).
     #[wasm_bindgen(js_name = illuminanceAt)]
     pub fn illuminance_at(&self, px: f64, py: f64) -> js_sys::Promise {

@@ -382,13 +382,32 @@ let hoverSeq = 0;
 function hover(clientX: number, clientY: number): void {
   const p = devicePx({ clientX, clientY });
   const seq = ++hoverSeq;
-  if ($<HTMLSelectElement>('view').value === 'tiers') {
-    // the tiers view: the lux and how many luminaires each of auto's tiers took there
+  const tiers = $<HTMLSelectElement>('view').value === 'tiers';
+  if (tiers || selectedLum >= 0) {
+    // the tiers view: how many luminaires each of auto's tiers took there; a selected luminaire: its
+    // share of the lux there (App.luminaireIlluminance, the CPU's answer at the pixel's surface point)
+    const lum = selectedLum;
     (app!.pixelInfo(p.x, p.y) as Promise<string | null>).then((j) => {
-      if (seq !== hoverSeq) return;
-      const v = j ? (JSON.parse(j) as { lux: number; auto_tiers?: { gauss: number; near: number; clipped: number } }) : null;
-      const t = v?.auto_tiers;
-      $('lux').textContent = v ? `${formatLux(v.lux)}${t ? ` · Gauss rules ${t.gauss} · near field ${t.near} · clipped point ${t.clipped}` : ''}` : '';
+      if (seq !== hoverSeq || !app) return;
+      const v = j ? (JSON.parse(j) as { lux: number; point: number[]; normal: number[]; auto_tiers?: { gauss: number; near: number; clipped: number } }) : null;
+      if (!v) {
+        $('lux').textContent = '';
+        return;
+      }
+      let text = formatLux(v.lux);
+      const t = v.auto_tiers;
+      if (tiers && t) text += ` · Gauss rules ${t.gauss} · near field ${t.near} · clipped point ${t.clipped}`;
+      if (lum >= 0 && lum < app.luminaireCount()) {
+        const [x, y, z] = v.point;
+        const [nx, ny, nz] = v.normal;
+        try {
+          const share = app.luminaireIlluminance(lum, x ?? 0, y ?? 0, z ?? 0, nx ?? 0, ny ?? 0, nz ?? 0);
+          text += ` · #${lum}: ${formatLux(share)}${v.lux > 0 ? ` (${Math.round((100 * share) / v.lux)} %)` : ''}`;
+        } catch {
+          /* the scene changed meanwhile */
+        }
+      }
+      $('lux').textContent = text;
     }, () => {});
     return;
   }

@@ -310,6 +310,34 @@ test('dimming the selected luminaire scales its share of the light; a bad value 
   await context.close();
 });
 
+test('hovering with a luminaire selected shows its share of the lux there, as polylight shade gives it', async () => {
+  const { page, context, errors } = await openApp(env);
+  await planView(page);
+  const s = await sceneOf(page);
+  await selectInPlan(page, 0);
+  const l0 = s.luminaires[0];
+  const w = [l0.position[0] + 0.4, l0.position[1] - 0.8, 0];
+  const css = await seen(page, w);
+  await page.mouse.move(css[0], css[1]);
+  await page.waitForFunction(() => /· #0: [\d.]+ lx \(\d+ %\)$/.test(document.getElementById('lux').textContent));
+  const text = await page.locator('#lux').textContent();
+  const [, total, share, pct] = /^([\d.]+) lx · #0: ([\d.]+) lx \((\d+) %\)$/.exec(text) ?? [];
+  assert.ok(share, `read-out ${JSON.stringify(text)}`);
+  // the share at the hovered pixel's surface point, by polylight shade with that luminaire alone
+  const dev = await page.evaluate(([x, y]) => { const c = document.getElementById('viewport'); const r = c.getBoundingClientRect(); return [((x - r.left) * c.width) / r.width, ((y - r.top) * c.height) / r.height]; }, css);
+  const info = JSON.parse(await page.evaluate(([x, y]) => window.polylight.app().pixelInfo(x, y), dev));
+  const cpu = shadeSum({ luminaires: [l0] }, info.point, info.normal, s.method);
+  console.log(`hover at ${info.point.map((v) => v.toFixed(2))}: ${text}; polylight shade of #0 alone ${cpu.toFixed(2)} lx`);
+  assert.ok(Math.abs(Number(share) - cpu) <= 0.01 * cpu + 0.01, `share ${share} vs polylight shade ${cpu}`);
+  assert.ok(Math.abs(Number(pct) - (100 * Number(share)) / Number(total)) <= 1, text);
+  assert.ok(Number(share) < Number(total), 'the share is not part of the total');
+  // a bad call is one error
+  const msg = await page.evaluate(() => { try { window.polylight.app().luminaireIlluminance(99, 0, 0, 0, 0, 0, 1); return null; } catch (e) { return String(e.message ?? e); } });
+  assert.match(msg ?? '', /99/);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('undo and redo step back and forth through the edits (a drag is one step), never through the camera or the method', async () => {
   const { page, context, errors } = await openApp(env);
   await planView(page);
