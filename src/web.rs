@@ -354,17 +354,22 @@ impl App {
     /// Moves luminaire `i` so that its luminous centre is at (x, y, z); an explicit polygon moves with it.
     #[wasm_bindgen(js_name = moveLuminaire)]
     pub fn move_luminaire(&mut self, i: usize, x: f64, y: f64, z: f64) -> Result<(), JsError> {
-        let to = DVec3::new(x, y, z);
-        self.edit_luminaire(i, |l| {
-            let from = vec3(&l["position"]).unwrap_or(DVec3::ZERO);
-            l["position"] = json!([to.x, to.y, to.z]);
-            if let Some(poly) = l.get_mut("polygon").and_then(|p| p.as_array_mut()) {
-                for p in poly.iter_mut() {
-                    let q = vec3(p).unwrap_or(DVec3::ZERO) - from + to;
-                    *p = json!([q.x, q.y, q.z]);
-                }
-            }
-        })
+        self.edit_luminaire(i, |l| relocate(l, DVec3::new(x, y, z)))
+    }
+
+    /// Adds a copy of luminaire `i` — its file, aim, dimming and any explicit polygon — with its
+    /// luminous centre at (x, y, z). Returns the copy's index (the last). A bad position is the
+    /// scene's one error (`luminaires[N].position`); nothing changes then.
+    #[wasm_bindgen(js_name = duplicateLuminaire)]
+    pub fn duplicate_luminaire(&mut self, i: usize, x: f64, y: f64, z: f64) -> Result<usize, JsError> {
+        let mut v = self.scene.to_json();
+        let lums = v["luminaires"].as_array_mut().ok_or_else(|| js_err("scene has no luminaire list"))?;
+        let n = lums.len();
+        let mut copy = lums.get(i).ok_or_else(|| no_such_luminaire(i, n))?.clone();
+        relocate(&mut copy, DVec3::new(x, y, z));
+        lums.push(copy);
+        self.replace_scene(v).map_err(js_err)?;
+        Ok(n)
     }
 
     /// Sets luminaire `i`'s C0 to `rotation_deg` about its nadir, from the world +X (or +Y when the
@@ -1050,6 +1055,18 @@ fn same_camera(a: &Camera, b: &Camera) -> bool {
 /// Gives the scene luminaire `l` (JSON) the pose (`nadir`, `c0`), both unit and orthogonal; an
 /// explicit polygon turns with it, rigidly about the luminous centre: the rotation taking the old frame
 /// (c0, c0 × nadir, nadir; docs/conventions.md) to the new one.
+/// Moves a scene-JSON luminaire so that its luminous centre is at `to`; an explicit polygon moves with it.
+fn relocate(l: &mut Value, to: DVec3) {
+    let from = vec3(&l["position"]).unwrap_or(DVec3::ZERO);
+    l["position"] = json!([to.x, to.y, to.z]);
+    if let Some(poly) = l.get_mut("polygon").and_then(|p| p.as_array_mut()) {
+        for p in poly.iter_mut() {
+            let q = vec3(p).unwrap_or(DVec3::ZERO) - from + to;
+            *p = json!([q.x, q.y, q.z]);
+        }
+    }
+}
+
 fn repose(l: &mut Value, nadir: DVec3, c0: DVec3) {
     let frame = |n: DVec3, c: DVec3| [c, c.cross(n), n];
     let n_old = vec3(&l["nadir"]).unwrap_or(DVec3::NEG_Z).normalize_or(DVec3::NEG_Z);

@@ -255,6 +255,43 @@ export function dropPositions(n: number, x: number, y: number, size: [number, nu
   return out;
 }
 
+/**
+ * Where the copy of a luminaire at `p` goes (*duplicate*): `step` metres from it along +x, −x, +y or
+ * −y, then twice that, the first spot at least `margin` inside the walls of a room of `size` and at
+ * least half a step from every luminaire centre in `taken` (their x, y) — so the copy is seen at once
+ * and lies on none. Where no such spot is, the first inside the walls; in a room too small for any,
+ * `p` itself. The height stays.
+ */
+export function duplicateSpot(p: [number, number, number], taken: [number, number][], size: [number, number, number], step = 1, margin = 0.05): [number, number, number] {
+  const inside = (x: number, y: number) => x >= margin && x <= size[0] - margin && y >= margin && y <= size[1] - margin;
+  const free = (x: number, y: number) => taken.every(([tx, ty]) => Math.hypot(tx - x, ty - y) >= step / 2 - 1e-9);
+  const spots: [number, number][] = [];
+  for (const k of [1, 2]) for (const [dx, dy] of [[1, 0], [-1, 0], [0, 1], [0, -1]] as [number, number][]) spots.push([p[0] + k * step * dx, p[1] + k * step * dy]);
+  const ok = spots.filter(([x, y]) => inside(x, y));
+  const [x, y] = ok.find(([x, y]) => free(x, y)) ?? ok[0] ?? [p[0], p[1]];
+  return [x, y, p[2]];
+}
+
+/**
+ * The move of an arrow key on the selected luminaire: `step` metres along the world axis nearest to
+ * the screen's direction of the key — right/left along the picture's right, up/down away from / towards
+ * the camera over the floor. `yawDeg` is the orbit's yaw (`orbitCamera`: the camera at target +
+ * d·(cos yaw, sin yaw, …), its right (−sin yaw, cos yaw, 0)); `null` for plan view, whose picture has
+ * +x to the right and +y up (`planCamera`). Null for any other key. Snapped to an axis, a typed
+ * position stays on its grid.
+ */
+export function nudgeDelta(key: string, yawDeg: number | null, step: number): [number, number] | null {
+  const y = ((yawDeg ?? 0) * Math.PI) / 180;
+  const right: [number, number] = yawDeg === null ? [1, 0] : [-Math.sin(y), Math.cos(y)];
+  const away: [number, number] = yawDeg === null ? [0, 1] : [-Math.cos(y), -Math.sin(y)];
+  // right takes its nearer axis (x on a tie), away the other one, so that the two stay perpendicular
+  const rx = Math.abs(right[0]) >= Math.abs(right[1]);
+  const r: [number, number] = rx ? [Math.sign(right[0]) * step, 0] : [0, Math.sign(right[1]) * step];
+  const u: [number, number] = rx ? [0, Math.sign(away[1]) * step] : [Math.sign(away[0]) * step, 0];
+  const d = ({ ArrowRight: r, ArrowLeft: [-r[0], -r[1]], ArrowUp: u, ArrowDown: [-u[0], -u[1]] } as Record<string, [number, number]>)[key];
+  return d ? [d[0] + 0, d[1] + 0] : null;
+}
+
 export function wrapDeg(v: number): number {
   return ((v % 360) + 360) % 360;
 }

@@ -4,7 +4,7 @@ import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
   isPhotometryFile, isSceneFile, isGlossyMethod, splitMethod, joinMethod, methodParam, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel, dropPositions,
-  formatFrameError, EditHistory, withViewOf, sceneSummary, type FrameError, type Orbit,
+  formatFrameError, EditHistory, withViewOf, sceneSummary, duplicateSpot, nudgeDelta, type FrameError, type Orbit,
 } from './logic.ts';
 import * as store from './store.ts';
 
@@ -343,7 +343,10 @@ canvas.addEventListener('pointermove', (e) => {
     }
     if (l && q) {
       try {
-        app.moveLuminaire(selectedLum, clamp(q[0], 0, s.room.size[0]), clamp(q[1], 0, s.room.size[1]), l.position[2]);
+        const [x, y] = [clamp(q[0], 0, s.room.size[0]), clamp(q[1], 0, s.room.size[1])];
+        app.moveLuminaire(selectedLum, x, y, l.position[2]);
+        $<HTMLInputElement>('pos-x').value = x.toFixed(3);
+        $<HTMLInputElement>('pos-y').value = y.toFixed(3);
         changed();
       } catch (err) {
         showAlert(errText(err));
@@ -521,6 +524,8 @@ function syncSelection(): void {
   const l = selectedLum >= 0 ? s.luminaires[selectedLum] : undefined;
   $('selected-name').textContent = l ? `selected: #${selectedLum} ${l.photometry}` : 'no luminaire selected';
   if (l) {
+    $<HTMLInputElement>('pos-x').value = l.position[0].toFixed(3);
+    $<HTMLInputElement>('pos-y').value = l.position[1].toFixed(3);
     $<HTMLInputElement>('height').value = l.position[2].toFixed(3);
     $<HTMLInputElement>('dimming').value = String(Math.round((l.dimming ?? 1) * 1e5) / 1e3);
     // rotation of C0 from +X (counter-clockwise seen from above) and tilt towards C0 (docs/conventions.md, Aiming)
@@ -653,6 +658,51 @@ function wireControls(): void {
       showAlert(errText(err));
     }
   });
+  // x and y of the luminous centre, typed: within the room's floor plan (0 to its size), as a drag keeps it
+  (['pos-x', 'pos-y'] as const).forEach((id, axis) => {
+    $<HTMLInputElement>(id).addEventListener('change', () => {
+      if (selectedLum < 0) return;
+      const s = scene();
+      const l = s.luminaires[selectedLum];
+      if (!l) return;
+      const name = axis === 0 ? 'x' : 'y';
+      const raw = $<HTMLInputElement>(id).value;
+      const v = Number(raw);
+      const size = s.room.size[axis] ?? 0;
+      if (raw.trim() === '' || !(v >= 0 && v <= size)) {
+        showAlert(`${name}: ${raw} m is not within the room (0 to ${size} m)`);
+        syncSelection();
+        return;
+      }
+      const p: [number, number, number] = [l.position[0], l.position[1], l.position[2]];
+      p[axis] = v;
+      try {
+        app!.moveLuminaire(selectedLum, p[0], p[1], p[2]);
+        clearAlert();
+        changed();
+      } catch (err) {
+        showAlert(errText(err));
+        syncSelection();
+      }
+    });
+  });
+  // a copy of the selected luminaire a metre away (logic.ts, duplicateSpot), then selected
+  $('duplicate').addEventListener('click', () => {
+    if (selectedLum < 0) return;
+    const s = scene();
+    const l = s.luminaires[selectedLum];
+    if (!l) return;
+    const at = duplicateSpot(l.position, s.luminaires.map((o) => [o.position[0], o.position[1]]), s.room.size);
+    try {
+      selectedLum = app!.duplicateLuminaire(selectedLum, at[0], at[1], at[2]);
+      clearAlert();
+    } catch (err) {
+      showAlert(errText(err));
+      return;
+    }
+    syncSelection();
+    changed();
+  });
   // dimming in % of the file's intensities (App.dimLuminaire takes the factor)
   $<HTMLInputElement>('dimming').addEventListener('change', () => {
     if (selectedLum < 0) return;
@@ -685,6 +735,26 @@ function wireControls(): void {
   $('delete').addEventListener('click', del);
   document.addEventListener('keydown', (e) => {
     if ((e.key === 'Delete' || e.key === 'Backspace') && document.activeElement === canvas) del();
+    // arrow keys on the canvas move the selected luminaire 10 cm (Shift: 1 cm) along the world axis
+    // nearest to the key's direction on the screen (logic.ts, nudgeDelta), within the room
+    if (document.activeElement === canvas && selectedLum >= 0 && !e.ctrlKey && !e.metaKey && !e.altKey) {
+      const d = nudgeDelta(e.key, plan ? null : orbit.yawDeg, e.shiftKey ? 0.01 : 0.1);
+      const s = d ? scene() : null;
+      const l = s?.luminaires[selectedLum];
+      if (d && s && l) {
+        e.preventDefault();
+        // (rounded to 0.1 mm, so that steps from a typed position stay on its grid)
+        const at = (v: number, size: number) => Math.round(clamp(v, 0, size) * 1e4) / 1e4;
+        try {
+          app!.moveLuminaire(selectedLum, at(l.position[0] + d[0], s.room.size[0]), at(l.position[1] + d[1], s.room.size[1]), l.position[2]);
+          clearAlert();
+          syncSelection();
+          changed();
+        } catch (err) {
+          showAlert(errText(err));
+        }
+      }
+    }
     // undo / redo, except in a text field (whose own undo the browser keeps)
     const t = e.target as HTMLElement | null;
     const typing = (t instanceof HTMLInputElement && t.type !== 'checkbox' && t.type !== 'range') || t instanceof HTMLTextAreaElement;

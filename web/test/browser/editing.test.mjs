@@ -125,6 +125,9 @@ test('dragging a luminaire moves it and its light', async () => {
   const p = s1.luminaires[0].position;
   assert.ok(near(p[0], goal[0], 0.1) && near(p[1], goal[1], 0.1), `moved to ${p}`);
   assert.equal(p[2], z0, 'the height changed');
+  // the position fields followed the drag
+  assert.equal(await page.inputValue('#pos-x'), p[0].toFixed(3));
+  assert.equal(await page.inputValue('#pos-y'), p[1].toFixed(3));
   for (let i = 1; i < s0.luminaires.length; i++) assert.deepEqual(s1.luminaires[i].position, s0.luminaires[i].position);
   // the camera did not orbit while the luminaire was dragged
   assert.deepEqual(s1.camera, s0.camera);
@@ -306,6 +309,109 @@ test('dimming the selected luminaire scales its share of the light; a bad value 
   await settle(page);
   assert.equal((await sceneOf(page)).luminaires[0].dimming, 1);
   assert.ok(Math.abs((await luxAt(page, under)).lux - e0.lux) / e0.lux < 1e-3);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('typed x and y place the selected luminaire; duplicate copies it a metre away; bad values are refused', async () => {
+  const { page, context, errors } = await openApp(env);
+  await planView(page);
+  const s0 = await sceneOf(page);
+  await selectInPlan(page, 0);
+  const l0 = s0.luminaires[0];
+  assert.equal(await page.inputValue('#pos-x'), l0.position[0].toFixed(3));
+  assert.equal(await page.inputValue('#pos-y'), l0.position[1].toFixed(3));
+  // x typed: only x changes, and the light goes with it
+  const img0 = await canvasPixels(page);
+  await setInput(page, 'pos-x', 4.6);
+  await settle(page);
+  let s = await sceneOf(page);
+  assert.deepEqual(s.luminaires[0].position, [4.6, l0.position[1], l0.position[2]]);
+  for (let i = 1; i < s0.luminaires.length; i++) assert.deepEqual(s.luminaires[i], s0.luminaires[i]);
+  await setInput(page, 'pos-y', 0.8);
+  await settle(page);
+  s = await sceneOf(page);
+  assert.deepEqual(s.luminaires[0].position, [4.6, 0.8, l0.position[2]]);
+  const at = await seen(page, [4.6, 0.8, 0]);
+  const img1 = await canvasPixels(page);
+  assert.ok(box(img1, at) > box(img0, at) + 5, `the floor under the new place ${box(img0, at).toFixed(1)} → ${box(img1, at).toFixed(1)}`);
+  // outside the room or not a number: one alert naming the field, nothing changes, the field shows the value again
+  for (const [id, bad, re] of [['pos-y', 99, /^y: 99 m is not within the room \(0 to \d+(\.\d+)? m\)/], ['pos-x', -1, /^x: -1 m is not within the room/], ['pos-x', '', /^x:  m is not within the room/]]) {
+    await setInput(page, id, bad);
+    await page.locator('[role=alert]').waitFor({ state: 'visible' });
+    assert.match(await page.locator('[role=alert]').textContent(), re);
+    assert.deepEqual((await sceneOf(page)).luminaires[0].position, [4.6, 0.8, l0.position[2]]);
+    assert.equal(await page.inputValue(`#${id}`), id === 'pos-x' ? '4.600' : '0.800');
+  }
+  // arrow keys on the canvas: 10 cm (Shift: 1 cm) along the world axes of the plan view
+  await page.focus('#viewport');
+  const r4 = (v) => v.map((x) => Math.round(x * 1e4) / 1e4);
+  for (const [key, want] of [['ArrowRight', [4.7, 0.8]], ['ArrowUp', [4.7, 0.9]], ['Shift+ArrowLeft', [4.69, 0.9]], ['ArrowDown', [4.69, 0.8]]]) {
+    await page.keyboard.press(key);
+    const p = (await sceneOf(page)).luminaires[0].position;
+    assert.deepEqual(r4(p), [...want, l0.position[2]], `${key}: ${p}`);
+    assert.equal(await page.inputValue('#pos-x'), want[0].toFixed(3));
+  }
+  // in perspective: ArrowRight moves it to the right on the picture, ArrowUp away from the camera (up the picture)
+  const mid = s0.room.size.map((v) => v / 2);
+  await setInput(page, 'pos-x', mid[0]);
+  await setInput(page, 'pos-y', mid[1]);
+  await page.uncheck('#plan');
+  await settle(page);
+  await page.focus('#viewport');
+  for (const [key, axis, sign] of [['ArrowRight', 0, 1], ['ArrowUp', 1, -1]]) {
+    const p0 = (await sceneOf(page)).luminaires[0].position;
+    const c0 = await seen(page, [p0[0], p0[1], 0]);
+    await page.keyboard.press(key);
+    const p1 = (await sceneOf(page)).luminaires[0].position;
+    assert.ok(Math.abs(Math.hypot(p1[0] - p0[0], p1[1] - p0[1]) - 0.1) < 1e-6, `${key}: ${p0} → ${p1}`);
+    const c1 = await seen(page, [p1[0], p1[1], 0]);
+    assert.ok(sign * (c1[axis] - c0[axis]) > 1, `${key}: on the picture ${c0} → ${c1}`);
+  }
+  await page.check('#plan');
+  await settle(page);
+  await setInput(page, 'pos-x', 4.6);
+  await setInput(page, 'pos-y', 0.8);
+  await settle(page);
+  // duplicate: aimed and dimmed first, the copy keeps file, aim, dimming and height, a metre away, selected
+  await setInput(page, 'tilt', 30);
+  await setInput(page, 'dimming', 60);
+  await settle(page);
+  s = await sceneOf(page);
+  const orig = s.luminaires[0];
+  await page.click('#duplicate');
+  await settle(page);
+  const s2 = await sceneOf(page);
+  assert.equal(s2.luminaires.length, s.luminaires.length + 1);
+  const copy = s2.luminaires[s2.luminaires.length - 1];
+  assert.equal(copy.photometry, orig.photometry);
+  assert.deepEqual([copy.nadir, copy.c0, copy.dimming], [orig.nadir, orig.c0, orig.dimming]);
+  assert.equal(copy.position[2], orig.position[2]);
+  const d = Math.hypot(copy.position[0] - orig.position[0], copy.position[1] - orig.position[1]);
+  assert.ok(Math.abs(d - 1) < 1e-9, `the copy is ${d} m away`);
+  for (const o of s.luminaires) assert.ok(Math.hypot(copy.position[0] - o.position[0], copy.position[1] - o.position[1]) >= 0.5 - 1e-9, `the copy ${copy.position} lies on ${o.position}`);
+  assert.ok(copy.position[0] > 0 && copy.position[0] < s.room.size[0] && copy.position[1] > 0 && copy.position[1] < s.room.size[1]);
+  for (let i = 0; i < s.luminaires.length; i++) assert.deepEqual(s2.luminaires[i], s.luminaires[i]);
+  assert.equal(await page.locator('#selected-name').textContent(), `selected: #${s.luminaires.length} ${orig.photometry}`);
+  assert.equal(await page.inputValue('#pos-x'), copy.position[0].toFixed(3));
+  assert.equal(await page.inputValue('#dimming'), '60');
+  // the copy's light: polylight shade of the two-luminaire scene at a floor point under the copy
+  const e = await luxAt(page, [copy.position[0], copy.position[1], 0]);
+  const cpu = shadeSum(s2, e.point, e.normal, s2.method);
+  assert.ok(Math.abs(e.lux - cpu) / cpu < 0.01, `GPU ${e.lux} vs polylight shade ${cpu}`);
+  // one step of undo removes the copy
+  await page.click('#undo');
+  await settle(page);
+  assert.equal((await sceneOf(page)).luminaires.length, s.luminaires.length);
+  // the wasm's own refusal: a copy of no luminaire, a NaN position
+  const msgs = await page.evaluate(() => {
+    const a = window.polylight.app();
+    const m = (f) => { try { f(); return null; } catch (e) { return String(e.message ?? e); } };
+    return [m(() => a.duplicateLuminaire(99, 1, 1, 2)), m(() => a.duplicateLuminaire(0, NaN, 1, 2))];
+  });
+  assert.match(msgs[0] ?? '', /^luminaires\[99\]: no such luminaire/);
+  assert.match(msgs[1] ?? '', /position/);
+  assert.equal((await sceneOf(page)).luminaires.length, s.luminaires.length);
   assert.deepEqual(errors, []);
   await context.close();
 });

@@ -2,7 +2,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   isPhotometryFile, isSceneFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
-  sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions,
+  sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions, duplicateSpot, nudgeDelta,
   formatPercent, formatFrameError, splitMethod, joinMethod, methodParam, EditHistory, editKey, withViewOf, sceneSummary,
 } from '../../src/logic.ts';
 
@@ -258,4 +258,61 @@ test('the scene summary: count, dimmed flux, installed power, W/m² and lm/W, or
   );
   assert.equal(sceneSummary([{ flux_lm: 12000, watts: 155, dimming: 1 }], 0), '1 luminaire · 12,000 lm · 155 W installed · 77 lm/W');
   assert.equal(sceneSummary([{ flux_lm: 1000, watts: null, dimming: 1 }, { flux_lm: 1000, watts: 0, dimming: 1 }, { flux_lm: 1000, watts: 10, dimming: 1 }], 10), '3 luminaires · 3,000 lm · power not given for 2 of 3');
+});
+
+test('a duplicate goes a step from its original, inside the walls and on no other luminaire', () => {
+  const size: [number, number, number] = [6, 4, 3];
+  // free room: one metre along +x, the height kept
+  assert.deepEqual(duplicateSpot([1, 1, 2.998], [[1, 1]], size), [2, 1, 2.998]);
+  // at the +x wall: −x
+  assert.deepEqual(duplicateSpot([5.5, 1, 2.9], [[5.5, 1]], size), [4.5, 1, 2.9]);
+  // +x taken by another luminaire (within half a step): −x
+  assert.deepEqual(duplicateSpot([2, 2, 2.9], [[2, 2], [3.2, 2.1]], size), [1, 2, 2.9]);
+  // a row along x taken both ways: +y
+  assert.deepEqual(duplicateSpot([2, 2, 2.9], [[1, 2], [2, 2], [3, 2]], size), [2, 3, 2.9]);
+  // every step-one spot taken: two steps
+  assert.deepEqual(duplicateSpot([2, 2, 2.9], [[1, 2], [2, 2], [3, 2], [2, 1], [2, 3]], size), [4, 2, 2.9]);
+  // every spot taken: the first inside the walls
+  const all: [number, number][] = [];
+  for (let x = 0; x <= 6; x += 0.25) for (let y = 0; y <= 4; y += 0.25) all.push([x, y]);
+  assert.deepEqual(duplicateSpot([2, 2, 2.9], all, size), [3, 2, 2.9]);
+  // a room smaller than a step: the original's spot
+  assert.deepEqual(duplicateSpot([0.4, 0.4, 2], [[0.4, 0.4]], [0.8, 0.8, 2.5]), [0.4, 0.4, 2]);
+  // whatever the start, the copy is inside the walls
+  for (const x of [0.05, 1.3, 3, 5.95]) for (const y of [0.05, 2, 3.95]) {
+    const [cx, cy] = duplicateSpot([x, y, 2.9], [[x, y]], size);
+    assert.ok(cx >= 0.05 && cx <= 5.95 && cy >= 0.05 && cy <= 3.95, `${x},${y} → ${cx},${cy}`);
+    assert.ok(Math.hypot(cx - x, cy - y) >= 0.999, `${x},${y} → ${cx},${cy}: not moved`);
+  }
+});
+
+test('arrow keys move the selected luminaire along the world axis nearest to the screen direction', () => {
+  // plan view: +x right, +y up
+  assert.deepEqual(nudgeDelta('ArrowRight', null, 0.1), [0.1, 0]);
+  assert.deepEqual(nudgeDelta('ArrowLeft', null, 0.1), [-0.1, 0]);
+  assert.deepEqual(nudgeDelta('ArrowUp', null, 0.1), [0, 0.1]);
+  assert.deepEqual(nudgeDelta('ArrowDown', null, 0.01), [0, -0.01]);
+  assert.equal(nudgeDelta('a', null, 0.1), null);
+  assert.equal(nudgeDelta('Enter', 30, 0.1), null);
+  // the orbit at yaw 0 looks along −x from +x: right is +y, away is −x
+  assert.deepEqual(nudgeDelta('ArrowRight', 0, 0.1), [0, 0.1]);
+  assert.deepEqual(nudgeDelta('ArrowUp', 0, 0.1), [-0.1, 0]);
+  // yaw 200°: the camera on the −x side (a little −y), looking along +x: right ≈ −y, away +x
+  assert.deepEqual(nudgeDelta('ArrowRight', 200, 0.1), [0, -0.1]);
+  assert.deepEqual(nudgeDelta('ArrowUp', 200, 0.1), [0.1, 0]);
+  // every yaw: each key is one axis step, opposite keys opposite, right ⟂ up, and the screen
+  // direction of the key within 45° of the step (orbitDrag's right; away from the camera)
+  for (let yaw = -180; yaw <= 540; yaw += 7.5) {
+    const r = nudgeDelta('ArrowRight', yaw, 0.1)!;
+    const l = nudgeDelta('ArrowLeft', yaw, 0.1)!;
+    const u = nudgeDelta('ArrowUp', yaw, 0.1)!;
+    const d = nudgeDelta('ArrowDown', yaw, 0.1)!;
+    for (const v of [r, l, u, d]) assert.ok(Math.abs(Math.hypot(v[0], v[1]) - 0.1) < 1e-12 && (v[0] === 0 || v[1] === 0), `${yaw}: ${v}`);
+    assert.deepEqual([r[0] + l[0], r[1] + l[1]], [0, 0]);
+    assert.deepEqual([u[0] + d[0], u[1] + d[1]], [0, 0]);
+    assert.ok(r[0] * u[0] + r[1] * u[1] === 0, `${yaw}: right ${r}, up ${u}`);
+    const y = (yaw * Math.PI) / 180;
+    assert.ok((r[0] * -Math.sin(y) + r[1] * Math.cos(y)) / 0.1 >= Math.SQRT1_2 - 1e-9, `${yaw}: right ${r}`);
+    assert.ok((u[0] * -Math.cos(y) + u[1] * -Math.sin(y)) / 0.1 >= Math.SQRT1_2 - 1e-9, `${yaw}: up ${u}`);
+  }
 });
