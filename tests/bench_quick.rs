@@ -38,6 +38,15 @@ fn quick_bench_outputs_are_complete_and_finite() {
         assert!(r["ms"].as_f64().unwrap() > 0.0 && r["evals_per_s"].as_f64().unwrap() > 0.0, "{r}");
         let timer = r["timer"].as_str().unwrap();
         assert!(timer == "timestamp" || timer == "wall", "{r}");
+        // the wall time of the same frames: the GPU's passes lie within it (a check of the timestamps'
+        // period), and it is the time itself where the wall clock is the timer
+        let wall = r["wall_ms"].as_f64().unwrap_or(f64::NAN);
+        assert!(wall.is_finite() && wall > 0.0, "wall_ms = {} in {r}", r["wall_ms"]);
+        if timer == "wall" {
+            assert_eq!(wall, r["ms"].as_f64().unwrap(), "{r}");
+        } else {
+            assert!(wall >= 0.9 * r["ms"].as_f64().unwrap(), "the timestamps read more than the wall time: {r}");
+        }
         for f in ["adapter", "date", "commit", "luminaire"] {
             assert!(!r[f].as_str().unwrap_or("").is_empty(), "{f} empty in {r}");
         }
@@ -84,7 +93,9 @@ fn quick_bench_outputs_are_complete_and_finite() {
         let b = std::fs::read(out.join(png)).unwrap_or_default();
         assert!(b.len() > 1000 && b.starts_with(b"\x89PNG"), "{png} missing or empty");
     }
+    assert_eq!(header.last(), Some(&"wall_ms"));
     let md = std::fs::read_to_string(out.join("benchmarks.md")).unwrap();
+    assert!(md.contains("Timestamps against wall time: over the "), "report without the timestamp check");
     assert!(md.contains("polylight bench --quick") && md.contains("llvmpipe") || md.contains("GPU adapter: **"), "report without provenance");
     assert!(md.contains("Time ratio `cubature+ltc` / `point`") && md.contains("× in office-glossy at 64×36 (× cubature: "), "report without the glossy time ratio");
     assert!(md.contains("`auto+ltc` (") && md.contains("× in office-glossy at 64×36 (× cubature+ltc: "), "report without auto+ltc's time ratio");

@@ -57,11 +57,15 @@ pub struct Row {
     pub eavg_rel: f64,
     /// Points (CPU cases) or sampled pixels (GPU cases) the errors are over.
     pub points: usize,
+    /// GPU rows: the median submit-to-done wall time of the same frames as `ms` (with `timer` =
+    /// timestamp, including the timestamps' readback) — a check on the timestamps, which one adapter
+    /// was seen to misread (docs/benchmarks.md, "Timestamps against wall time"); CPU rows: `ms`.
+    pub wall_ms: f64,
 }
 
-pub const CSV_FIELDS: [&str; 17] = [
+pub const CSV_FIELDS: [&str; 18] = [
     "method", "luminaire", "case", "width", "height", "ms", "timer", "evals_per_s", "nrmse", "max_rel", "adapter", "date", "commit", "mean_rel", "device",
-    "eavg_rel", "points",
+    "eavg_rel", "points", "wall_ms",
 ];
 
 fn csv_escape(s: &str) -> String {
@@ -89,6 +93,7 @@ pub fn to_csv(rows: &[Row]) -> String {
             r.device.clone(),
             format!("{}", r.eavg_rel),
             r.points.to_string(),
+            format!("{}", r.wall_ms),
         ];
         out += &f.join(",");
         out += "\n";
@@ -213,7 +218,17 @@ impl Ctx {
             device: device.to_string(),
             eavg_rel,
             points: e.lit,
+            wall_ms: ms,
         });
+    }
+
+    /// A GPU row: [`Ctx::row`] with its wall time (ms) beside the timer's.
+    #[allow(clippy::too_many_arguments)]
+    fn gpu_row(&mut self, m: &Method, room: &str, wh: (u32, u32), t: Timing, timer: &str, eps: f64, e: Errors) {
+        self.row(m, room, room, wh, t.ms, timer, eps, e, "gpu", 0.0);
+        if let Some(r) = self.rows.last_mut() {
+            r.wall_ms = t.wall_ms;
+        }
     }
 }
 
@@ -358,25 +373,40 @@ struct GpuRoom {
 
 type Timer = crate::gpu::PassTimestamps;
 
+/// The time of a frame's illuminance passes by the bench's timer (`ms`) and submit-to-done wall
+/// time around the same frame (`wall_ms`; = `ms` when the timer is the wall clock).
+#[derive(Debug, Clone, Copy)]
+struct Timing {
+    ms: f64,
+    wall_ms: f64,
+}
+
 /// Accumulates one more frame of the current method and times it: the illuminance pass's
-/// timestamps when `qs` is given, else submit-to-done wall time. Returns ms.
-fn timed_frame(r: &mut Renderer, qs: Option<&Timer>) -> Result<f64, String> {
+/// timestamps when `qs` is given, else submit-to-done wall time; the wall time either way.
+fn timed_frame(r: &mut Renderer, qs: Option<&Timer>) -> Result<Timing, String> {
     let t0 = Instant::now();
     r.accumulate(1)?;
     let dev = r.device().clone();
     if let Some(q) = qs {
         let passes = r.timed_passes();
-        q.read_ms(&dev, r.queue(), passes)?.ok_or_else(|| format!("bench: the timestamp queries of {passes} illuminance passes gave no reading"))
+        let ms = q.read_ms(&dev, r.queue(), passes)?.ok_or_else(|| format!("bench: the timestamp queries of {passes} illuminance passes gave no reading"))?;
+        Ok(Timing { ms, wall_ms: t0.elapsed().as_secs_f64() * 1e3 })
     } else {
         dev.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("poll: {e}"))?;
-        Ok(t0.elapsed().as_secs_f64() * 1e3)
+        let ms = t0.elapsed().as_secs_f64() * 1e3;
+        Ok(Timing { ms, wall_ms: ms })
     }
+}
+
+/// The medians of the timer's and the wall clock's readings of `v`, each on its own.
+fn median_timing(v: &[Timing]) -> Timing {
+    Timing { ms: median(v.iter().map(|t| t.ms).collect()), wall_ms: median(v.iter().map(|t| t.wall_ms).collect()) }
 }
 
 /// Times the illuminance pass of `m`: `frames` frames after `warm` warm-up frames, each recomputed
 /// from scratch; timestamp queries when the device has them, else submit-to-done wall time. Returns
 /// (median ms, timer name).
-fn gpu_time(r: &mut Renderer, m: Method, qs: Option<&Timer>, warm: u32, frames: u32) -> Result<(f64, &'static str), String> {
+fn gpu_time(r: &mut Renderer, m: Method, qs: Option<&Timer>, warm: u32, frames: u32) -> Result<(Timing, &'static str), String> {
     Ok((gpu_times(r, &[m], qs, warm, frames)?[0], timer_name(qs)))
 }
 
@@ -391,7 +421,7 @@ fn timer_name(qs: Option<&Timer>) -> &'static str {
 /// `point` read 1.47 and 2.00 in two benches of the same code, `point`'s own time 81 and 43 ms. The
 /// warm frames before each timed one keep what a renderer showing one method has: its caches warm
 /// (timed right after another method's frame, `auto` read 5.2× `point` instead of 3.1–3.8×).
-fn gpu_times(r: &mut Renderer, methods: &[Method], qs: Option<&Timer>, warm: u32, frames: u32) -> Result<Vec<f64>, String> {
+fn gpu_times(r: &mut Renderer, methods: &[Method], qs: Option<&Timer>, warm: u32, frames: u32) -> Result<Vec<Timing>, String> {
     let mut times = vec![Vec::new(); methods.len()];
     for _ in 0..frames.max(1) {
         for (i, m) in methods.iter().enumerate() {
@@ -404,7 +434,7 @@ fn gpu_times(r: &mut Renderer, methods: &[Method], qs: Option<&Timer>, warm: u32
             times[i].push(timed_frame(r, qs)?);
         }
     }
-    Ok(times.into_iter().map(median).collect())
+    Ok(times.iter().map(|t| median_timing(t)).collect())
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -471,9 +501,9 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: 
             let heavy = |m: &Method| matches!(m, Method::Reference);
             let light: Vec<Method> = methods.iter().copied().filter(|m| !heavy(m)).collect();
             let frames = if quick { 1 } else { frames_opt.unwrap_or(if has_ts { 10 } else { 30 }) };
-            let mut light_ms = gpu_times(&mut r, &light, qs.as_ref(), if quick { 0 } else { 1 }, frames)?.into_iter();
+            let mut light_ms = gpu_times(&mut r, &light, qs.as_ref(), 1, frames)?.into_iter();
             for (mi, m) in methods.iter().enumerate() {
-                let ms = if heavy(m) {
+                let t = if heavy(m) {
                     if si > 0 || room.name != "office" {
                         continue;
                     }
@@ -482,9 +512,9 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: 
                     light_ms.next().ok_or("bench: a method without a time")?
                 };
                 let timer = timer_name(qs.as_ref());
-                log(&format!("{} {w}x{h} {:20} {ms:9.2} ms ({timer})", room.name, m.label()));
+                log(&format!("{} {w}x{h} {:20} {:9.2} ms ({timer}; wall {:.2} ms)", room.name, m.label(), t.ms, t.wall_ms));
                 let (e, eps) = acc[mi];
-                cx.row(m, &room.name, &room.name, (w, h), ms, timer, eps, e, "gpu", 0.0);
+                cx.gpu_row(m, &room.name, (w, h), t, timer, eps, e);
             }
         }
     }
@@ -693,16 +723,16 @@ fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRo
             r.resize(w, h)?;
             r.set_scene(&room.scene)?;
             let frames = if quick { 1 } else { frames_opt.unwrap_or(if qs.is_some() { 10 } else { 30 }) };
-            let all_ms = gpu_times(r, &GLOSSY_GPU_METHODS, qs, if quick { 0 } else { 1 }, frames)?;
+            let all_ms = gpu_times(r, &GLOSSY_GPU_METHODS, qs, 1, frames)?;
             for (mi, m) in GLOSSY_GPU_METHODS.iter().enumerate() {
-                let (ms, timer) = (all_ms[mi], timer_name(qs));
-                log(&format!("{} {w}x{h} {:20} {ms:9.2} ms ({timer})", room.name, m.label()));
-                cx.row(m, &room.name, &room.name, (w, h), ms, timer, eps[mi], errs[mi], "gpu", 0.0);
+                let (t, timer) = (all_ms[mi], timer_name(qs));
+                log(&format!("{} {w}x{h} {:20} {:9.2} ms ({timer}; wall {:.2} ms)", room.name, m.label(), t.ms, t.wall_ms));
+                cx.gpu_row(m, &room.name, (w, h), t, timer, eps[mi], errs[mi]);
             }
             if si == 0 {
-                let ms = median(ref_ms.clone());
-                log(&format!("{} {w}x{h} {:20} {ms:9.2} ms ({timer}, median of {} frames)", room.name, "specular-reference", ref_ms.len()));
-                cx.row(&Method::SpecularReference, &room.name, &room.name, (w, h), ms, timer, ref_eps, noise, "gpu", 0.0);
+                let t = median_timing(&ref_ms);
+                log(&format!("{} {w}x{h} {:20} {:9.2} ms ({timer}, median of {} frames; wall {:.2} ms)", room.name, "specular-reference", t.ms, ref_ms.len(), t.wall_ms));
+                cx.gpu_row(&Method::SpecularReference, &room.name, (w, h), t, timer, ref_eps, noise);
             }
         }
     }
@@ -841,6 +871,10 @@ pub fn run(o: &Options, log: &mut dyn FnMut(&str)) -> Result<Vec<Row>, String> {
     }
 
     log(&format!("GPU cases in {:.1} s", t_gpu.elapsed().as_secs_f64()));
+    for n in implausible_timestamps(&cx.rows) {
+        log(&n);
+        cx.notes.push(n);
+    }
 
     // Stability sweeps
     let t_sw = Instant::now();
@@ -1075,6 +1109,53 @@ fn mean(v: impl Iterator<Item = f64>) -> f64 {
     if v.is_empty() { f64::NAN } else { v.iter().sum::<f64>() / v.len() as f64 }
 }
 
+/// A timestamp reading this far under the frame's wall time, on a frame of at least
+/// [`SUSPECT_WALL_MS`], is suspect: after a warm-up frame, submission, readback and the wait cost
+/// well under a millisecond on the adapters measured, so the GPU's work should fill most of such a
+/// frame. On lavapipe an earlier offscreen draw once made `point` read 0.07 ms of timestamps on
+/// frames of 15 ms (`auto_tiers_images`). The other cause seen: CPU-side work inside the frame, as a
+/// cold first frame has (`--quick` when it timed without a warm-up frame: `point` 0.32 ms on a
+/// frame of 7.9 ms; it now warms up as the full bench does);
+/// so the bench flags such rows rather than replacing their time.
+pub const SUSPECT_RATIO: f64 = 0.05;
+pub const SUSPECT_WALL_MS: f64 = 5.0;
+
+/// The GPU rows timed by timestamps whose `ms` is under [`SUSPECT_RATIO`] of their `wall_ms`
+/// (≥ [`SUSPECT_WALL_MS`]): one note each, for the report and the log.
+pub fn implausible_timestamps(rows: &[Row]) -> Vec<String> {
+    rows.iter()
+        .filter(|r| r.device == "gpu" && r.timer == "timestamp" && r.wall_ms >= SUSPECT_WALL_MS && !(r.ms >= SUSPECT_RATIO * r.wall_ms))
+        .map(|r| {
+            format!(
+                "{} {}×{} {}: the timestamps read {:.3} ms against {:.2} ms of wall time for the same frames (< {} of it): either they are misread on this adapter or the frames did work outside the GPU; compare `wall_ms`",
+                r.case, r.width, r.height, r.method, r.ms, r.wall_ms, SUSPECT_RATIO
+            )
+        })
+        .collect()
+}
+
+/// The report's line on the timestamps against the wall clock: over the GPU rows timed by
+/// timestamps, the median and range of ms / wall_ms. None without such rows.
+fn timestamp_summary(rows: &[Row]) -> Option<String> {
+    let mut q: Vec<f64> = rows.iter().filter(|r| r.device == "gpu" && r.timer == "timestamp" && r.wall_ms > 0.0).map(|r| r.ms / r.wall_ms).collect();
+    if q.is_empty() {
+        return None;
+    }
+    q.sort_by(|a, b| a.partial_cmp(b).unwrap_or(std::cmp::Ordering::Equal));
+    let flagged = implausible_timestamps(rows).len();
+    Some(format!(
+        "Timestamps against wall time: over the {} GPU rows timed by timestamps, `ms` / `wall_ms` is {:.2} in the median ({:.2} to {:.2}); {} read under {} of a wall time of ≥ {} ms{}.\n\n",
+        q.len(),
+        q[q.len() / 2],
+        q[0],
+        q[q.len() - 1],
+        if flagged == 0 { "none".to_string() } else { flagged.to_string() },
+        SUSPECT_RATIO,
+        SUSPECT_WALL_MS,
+        if flagged == 0 { "" } else { " (see the notes: check those rows' `ms` against their `wall_ms`)" }
+    ))
+}
+
 fn median(mut v: Vec<f64>) -> f64 {
     if v.is_empty() {
         return f64::NAN;
@@ -1096,7 +1177,7 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
     s += "- `work-plane`: per luminaire, 2 m above a 4 m × 4 m work plane; `eavg_rel` = |Eavg − Eavg_ref| / Eavg_ref.\n";
     s += "- GPU sizes, frames: as the command says (defaults 1280×720 and 1920×1080, 10 timed frames with timestamps, 30 without; `office-24` at the first size only; the GPU `reference` (one frame) in `office` at the first size only).\n";
     s += "- `office`: the standard room `public/scenes/office.json` on the GPU; `office-24`: the same room with 24 luminaires (6 × 4 grid). Accuracy at sampled pixels against the CPU `reference` at the pixels' world points; `ms` = GPU time of the illuminance pass per frame (`timer`: `timestamp` = timestamp queries, the sum over the frame's illuminance passes of each one's start to end — not the gaps between the submissions of its bands —, median of the timed frames; `wall` = median submit-to-done wall time over 30 frames after warm-up; the methods of a room and size interleaved in rounds — per round and method one warm-up frame, then the timed one — so that load from elsewhere on the machine falls on all alike).\n";
-    s += "- CPU rows (`device` = cpu): `width` × `height` = the number of points evaluated, `ms` = wall time of one pass over them (`near-field`: the methods timed in 5 interleaved rounds, each method's fastest round), `timer` = wall, `evals_per_s` = luminaire-point evaluations per second; `points` (every row) = the lit points or sampled pixels (E_ref > 1 % of the case's largest) that the errors are over.\n";
+    s += "- CPU rows (`device` = cpu): `width` × `height` = the number of points evaluated, `ms` = wall time of one pass over them (`near-field`: the methods timed in 5 interleaved rounds, each method's fastest round), `timer` = wall, `evals_per_s` = luminaire-point evaluations per second; `points` (every row) = the lit points or sampled pixels (E_ref > 1 % of the case's largest) that the errors are over; `wall_ms` = on GPU rows the median submit-to-done wall time of the same frames (with timestamps: their readback included), a check on the timestamps (below, before the notes), on CPU rows `ms`.\n";
     s += "- `near-field-glossy` (issue 7): per luminaire, near-field points seen by an eye — the mirror view of the direction to the polygon's closest point, and 30°, 70°, 88° from the normal on its side — on glossy materials (perceptual roughness 0.1, 0.3, 0.6; F₀ 0.04; albedo 0.5); the luminance towards the eye (cd/m²) of `cubature+ltc` and the diffuse-only ρE/π of `cubature` and `cubature-adaptive` against `specular-reference` converged on the CPU (src/bench/glossy.rs). `near-field-specular`: the specular term alone (albedo 0). `evals_per_s` = luminance evaluations per second.\n";
     s += "- `office-glossy`: `public/scenes/office_glossy.json` on the GPU (`office-glossy-24`: the same room with 24 luminaires, first size only): per pixel luminance towards the camera of `point`, `cubature` (ρE/π) and `cubature+ltc` against `specular-reference` accumulated on the GPU (its E from its first frame, the specular term over all of them); the `specular-reference` row's errors are its own estimated MC noise and its `ms` the median of its frames, nearly all of them after the first (which also computes E).\n";
     s += "- `nrmse` = √(Σ(E − E_ref)²/Σ E_ref²); `mean_rel`, `max_rel` over the lit points (E_ref > 1 % of the case's largest); the glossy cases the same with luminance for E.\n\n";
@@ -1215,6 +1296,9 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
         }
         s += &format!("\n(luminaires per surface pixel, of {})\n\n", cx.tiers_lums);
     }
+    if let Some(t) = timestamp_summary(&cx.rows) {
+        s += &t;
+    }
     if !cx.notes.is_empty() {
         s += "## Notes\n\n";
         for n in &cx.notes {
@@ -1223,4 +1307,48 @@ fn report(o: &Options, cx: &Ctx, th1: &[(String, f64)], th10: &[(String, f64)], 
     }
     s += "\nRaw rows: `results.json`, `results.csv`; sweeps: `sweeps.json`.\n";
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gpu_row(ms: f64, wall_ms: f64, timer: &str) -> Row {
+        Row {
+            method: "point".into(),
+            luminaire: "office".into(),
+            case: "office".into(),
+            width: 256,
+            height: 144,
+            ms,
+            timer: timer.into(),
+            evals_per_s: 1.0,
+            nrmse: 0.0,
+            max_rel: 0.0,
+            adapter: "a".into(),
+            date: "d".into(),
+            commit: "c".into(),
+            mean_rel: 0.0,
+            device: "gpu".into(),
+            eavg_rel: 0.0,
+            points: 1,
+            wall_ms,
+        }
+    }
+
+    /// The lavapipe misreading (0.07 ms of timestamps on a 15 ms frame) is flagged; a fast GPU's
+    /// small pass on a short frame, a plausible ratio, the wall timer and CPU rows are not.
+    #[test]
+    fn misread_timestamps_are_flagged() {
+        let mut cpu = gpu_row(0.01, 10.0, "wall");
+        cpu.device = "cpu".into();
+        let rows = vec![gpu_row(0.07, 15.0, "timestamp"), gpu_row(0.05, 0.6, "timestamp"), gpu_row(12.0, 15.0, "timestamp"), gpu_row(0.07, 15.0, "wall"), cpu, gpu_row(f64::NAN, 8.0, "timestamp")];
+        let notes = implausible_timestamps(&rows);
+        assert_eq!(notes.len(), 2, "{notes:?}");
+        assert!(notes[0].starts_with("office 256×144 point: the timestamps read 0.070 ms against 15.00 ms"), "{}", notes[0]);
+        let s = timestamp_summary(&rows).unwrap();
+        assert!(s.contains("over the 4 GPU rows timed by timestamps") && s.contains("; 2 read under 0.05"), "{s}");
+        assert!(timestamp_summary(&rows[3..5]).is_none());
+        assert!(timestamp_summary(&rows[1..3]).unwrap().contains("none read under"));
+    }
 }
