@@ -343,7 +343,9 @@ canvas.addEventListener('pointermove', (e) => {
     }
     if (l && q) {
       try {
-        const [x, y] = [clamp(q[0], 0, s.room.size[0]), clamp(q[1], 0, s.room.size[1])];
+        // (in whole centimetres, so that a dragged position reads as a designer would write it)
+        const cm = (v: number, size: number) => clamp(Math.round(v * 100) / 100, 0, size);
+        const [x, y] = [cm(q[0], s.room.size[0]), cm(q[1], s.room.size[1])];
         app.moveLuminaire(selectedLum, x, y, l.position[2]);
         $<HTMLInputElement>('pos-x').value = x.toFixed(3);
         $<HTMLInputElement>('pos-y').value = y.toFixed(3);

@@ -125,7 +125,8 @@ test('dragging a luminaire moves it and its light', async () => {
   const p = s1.luminaires[0].position;
   assert.ok(near(p[0], goal[0], 0.1) && near(p[1], goal[1], 0.1), `moved to ${p}`);
   assert.equal(p[2], z0, 'the height changed');
-  // the position fields followed the drag
+  // in whole centimetres; the position fields followed the drag
+  for (const v of p.slice(0, 2)) assert.ok(Math.abs(v * 100 - Math.round(v * 100)) < 1e-9, `not in whole cm: ${p}`);
   assert.equal(await page.inputValue('#pos-x'), p[0].toFixed(3));
   assert.equal(await page.inputValue('#pos-y'), p[1].toFixed(3));
   for (let i = 1; i < s0.luminaires.length; i++) assert.deepEqual(s1.luminaires[i].position, s0.luminaires[i].position);
