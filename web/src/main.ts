@@ -451,6 +451,28 @@ function showSceneSummary(): void {
     return { flux_lm: item?.info.flux_lm ?? 0, watts: w > 0 ? w : null, dimming: l.dimming ?? 1 };
   });
   $('scene-summary').textContent = sceneSummary(lums, s.room.size[0] * s.room.size[1]);
+  renderSchedule(s);
+}
+
+/** The luminaire list: one line per placed luminaire (index, file, luminous centre, dimming), the
+ * selected one marked; a click selects it and gives the picture the focus (for the arrow keys). */
+function renderSchedule(s: SceneJson = scene()): void {
+  $('schedule-count').textContent = `(${s.luminaires.length})`;
+  $('schedule-list').replaceChildren(...s.luminaires.map((l, i) => {
+    const li = document.createElement('li');
+    const [x, y, z] = l.position.map((v) => v.toFixed(2));
+    const dim = l.dimming ?? 1;
+    li.textContent = `#${i} ${l.photometry.split(/[\\/]/).pop() ?? l.photometry} · x ${x} y ${y} h ${z} m${dim !== 1 ? ` · ${Math.round(dim * 1000) / 10} %` : ''}`;
+    li.title = l.photometry;
+    li.dataset.index = String(i);
+    li.setAttribute('aria-selected', String(i === selectedLum));
+    li.addEventListener('click', () => {
+      selectedLum = i;
+      syncSelection();
+      canvas.focus();
+    });
+    return li;
+  }));
 }
 
 function changed(): void {
@@ -525,6 +547,7 @@ function syncSelection(): void {
   const s = scene();
   const l = selectedLum >= 0 ? s.luminaires[selectedLum] : undefined;
   $('selected-name').textContent = l ? `selected: #${selectedLum} ${l.photometry}` : 'no luminaire selected';
+  for (const li of $('schedule-list').children) li.setAttribute('aria-selected', String((li as HTMLElement).dataset.index === String(selectedLum)));
   if (l) {
     $<HTMLInputElement>('pos-x').value = l.position[0].toFixed(3);
     $<HTMLInputElement>('pos-y').value = l.position[1].toFixed(3);

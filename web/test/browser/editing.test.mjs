@@ -417,6 +417,41 @@ test('typed x and y place the selected luminaire; duplicate copies it a metre aw
   await context.close();
 });
 
+test('the luminaire list shows every placed luminaire; a click selects it for the fields and the arrow keys', async () => {
+  const { page, context, errors } = await openApp(env);
+  await planView(page);
+  const s0 = await sceneOf(page);
+  const n = s0.luminaires.length;
+  await page.click('#schedule summary');
+  const items = page.locator('#schedule-list li');
+  assert.equal(await items.count(), n);
+  assert.equal(await page.locator('#schedule-count').textContent(), `(${n})`);
+  const l2 = s0.luminaires[2];
+  const text = await items.nth(2).textContent();
+  assert.ok(text.startsWith(`#2 ${l2.photometry.split('/').pop()} · x ${l2.position[0].toFixed(2)} y ${l2.position[1].toFixed(2)} h ${l2.position[2].toFixed(2)} m`), text);
+  await items.nth(2).click();
+  assert.match(await page.locator('#selected-name').textContent(), /^selected: #2 /);
+  assert.equal(await items.nth(2).getAttribute('aria-selected'), 'true');
+  assert.equal(await items.nth(0).getAttribute('aria-selected'), 'false');
+  assert.equal(await page.inputValue('#pos-x'), l2.position[0].toFixed(3));
+  // the picture has the focus: an arrow key moves the listed luminaire, and the list follows
+  await page.keyboard.press('ArrowRight');
+  await settle(page);
+  const x1 = (await sceneOf(page)).luminaires[2].position[0];
+  assert.ok(Math.abs(x1 - l2.position[0] - 0.1) < 1e-6, `${l2.position[0]} → ${x1}`);
+  assert.match(await items.nth(2).textContent(), new RegExp(` · x ${x1.toFixed(2)} `));
+  // dimming shows in the list; delete shortens it and clears the mark
+  await setInput(page, 'dimming', 25);
+  await settle(page);
+  assert.match(await items.nth(2).textContent(), / · 25 %$/);
+  await page.click('#delete');
+  await settle(page);
+  assert.equal(await items.count(), n - 1);
+  assert.equal(await page.locator('#schedule-list li[aria-selected=true]').count(), 0);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
 test('hovering with a luminaire selected shows its share of the lux there, as polylight shade gives it', async () => {
   const { page, context, errors } = await openApp(env);
   await planView(page);
