@@ -454,7 +454,7 @@ function showSceneSummary(): void {
   renderSchedule(s);
 }
 
-/** The luminaire list: one line per placed luminaire (index, file, luminous centre, dimming), the
+/** The luminaire list: one line per placed luminaire (index, luminous centre, dimming, file), the
  * selected one marked; a click selects it and gives the picture the focus (for the arrow keys). */
 function renderSchedule(s: SceneJson = scene()): void {
   $('schedule-count').textContent = `(${s.luminaires.length})`;
@@ -462,7 +462,8 @@ function renderSchedule(s: SceneJson = scene()): void {
     const li = document.createElement('li');
     const [x, y, z] = l.position.map((v) => v.toFixed(2));
     const dim = l.dimming ?? 1;
-    li.textContent = `#${i} ${l.photometry.split(/[\\/]/).pop() ?? l.photometry} · x ${x} y ${y} h ${z} m${dim !== 1 ? ` · ${Math.round(dim * 1000) / 10} %` : ''}`;
+    // (the position first: in a narrow panel the file name is what the ellipsis cuts)
+    li.textContent = `#${i} x ${x} y ${y} h ${z} m${dim !== 1 ? ` · ${Math.round(dim * 1000) / 10} %` : ''} · ${l.photometry.split(/[\\/]/).pop() ?? l.photometry}`;
     li.title = l.photometry;
     li.dataset.index = String(i);
     li.setAttribute('aria-selected', String(i === selectedLum));

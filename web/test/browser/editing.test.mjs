@@ -428,7 +428,7 @@ test('the luminaire list shows every placed luminaire; a click selects it for th
   assert.equal(await page.locator('#schedule-count').textContent(), `(${n})`);
   const l2 = s0.luminaires[2];
   const text = await items.nth(2).textContent();
-  assert.ok(text.startsWith(`#2 ${l2.photometry.split('/').pop()} · x ${l2.position[0].toFixed(2)} y ${l2.position[1].toFixed(2)} h ${l2.position[2].toFixed(2)} m`), text);
+  assert.equal(text, `#2 x ${l2.position[0].toFixed(2)} y ${l2.position[1].toFixed(2)} h ${l2.position[2].toFixed(2)} m${(l2.dimming ?? 1) !== 1 ? ` · ${(l2.dimming ?? 1) * 100} %` : ''} · ${l2.photometry.split('/').pop()}`);
   await items.nth(2).click();
   assert.match(await page.locator('#selected-name').textContent(), /^selected: #2 /);
   assert.equal(await items.nth(2).getAttribute('aria-selected'), 'true');
@@ -439,11 +439,11 @@ test('the luminaire list shows every placed luminaire; a click selects it for th
   await settle(page);
   const x1 = (await sceneOf(page)).luminaires[2].position[0];
   assert.ok(Math.abs(x1 - l2.position[0] - 0.1) < 1e-6, `${l2.position[0]} → ${x1}`);
-  assert.match(await items.nth(2).textContent(), new RegExp(` · x ${x1.toFixed(2)} `));
+  assert.ok((await items.nth(2).textContent()).startsWith(`#2 x ${x1.toFixed(2)} `));
   // dimming shows in the list; delete shortens it and clears the mark
   await setInput(page, 'dimming', 25);
   await settle(page);
-  assert.match(await items.nth(2).textContent(), / · 25 %$/);
+  assert.match(await items.nth(2).textContent(), / m · 25 % · /);
   await page.click('#delete');
   await settle(page);
   assert.equal(await items.count(), n - 1);
