@@ -464,7 +464,54 @@ impl Scene {
     pub fn luminaire_list(&self) -> Vec<Luminaire> {
         self.luminaires.iter().map(|l| l.luminaire.clone()).collect()
     }
+
+    /// Luminaires whose luminous polygon leaves the room by more than [`PLACEMENT_SLACK_M`]: a recessed
+    /// luminaire tilted into the ceiling, one moved through a wall or below the floor. The scene stays
+    /// valid (light is direct and unoccluded, docs/conventions.md "Units and world", so such a luminaire
+    /// still lights the room, part of it from outside — what no installation does); each such luminaire gets one line
+    /// naming it (`luminaires[i]`, its file) and the surface it crosses most, by how much.
+    pub fn placement_warnings(&self) -> Vec<(usize, String)> {
+        let s = self.room.size;
+        let mut out = Vec::new();
+        for (i, sl) in self.luminaires.iter().enumerate() {
+            // the largest excursion over the polygon's vertices and the centre: (metres outside,
+            // axis 0/1/2, which side: the 0 bound or the room's extent, the coordinate reached)
+            let mut worst = (PLACEMENT_SLACK_M, 3usize, false, 0.0);
+            for v in sl.luminaire.polygon.iter().chain(std::iter::once(&sl.luminaire.position)) {
+                for axis in 0..3 {
+                    for (by, high) in [(-v[axis], false), (v[axis] - s[axis], true)] {
+                        if by > worst.0 {
+                            worst = (by, axis, high, v[axis]);
+                        }
+                    }
+                }
+            }
+            let (by, axis, high, at) = worst;
+            if axis == 3 {
+                continue;
+            }
+            let surface = match (axis, high) {
+                (2, true) => "above the ceiling".to_string(),
+                (2, false) => "below the floor".to_string(),
+                (a, h) => format!("behind the wall {} = {} m", ['x', 'y'][a], if h { s[a] } else { 0.0 }),
+            };
+            let file = sl.photometry_path.rsplit(['/', '\\']).next().unwrap_or(&sl.photometry_path);
+            out.push((
+                i,
+                format!(
+                    "luminaires[{i}] ({file}): its luminous opening reaches {by:.3} m {surface} ({} = {at:.3} m); the part outside the room still lights it",
+                    ['x', 'y', 'z'][axis]
+                ),
+            ));
+        }
+        out
+    }
 }
+
+/// How far (m) a luminous polygon may pass a room surface before [`Scene::placement_warnings`] names it:
+/// the page mounts a recessed luminaire 2 mm below the ceiling, and a file's opening may be a few
+/// millimetres off its stated position.
+pub const PLACEMENT_SLACK_M: f64 = 0.005;
 
 impl Camera {
     pub fn validate(&self) -> Result<(), String> {

@@ -436,6 +436,14 @@ impl App {
         self.scene.luminaires.len()
     }
 
+    /// The luminaires whose luminous polygon leaves the room (`Scene::placement_warnings`: a recessed
+    /// luminaire tilted into the ceiling, one through a wall), as JSON `[{"index": i, "message": "…"}]`.
+    #[wasm_bindgen(js_name = placementWarnings)]
+    pub fn placement_warnings(&self) -> String {
+        let w: Vec<Value> = self.scene.placement_warnings().into_iter().map(|(i, m)| json!({ "index": i, "message": m })).collect();
+        Value::Array(w).to_string()
+    }
+
     /// The room: size (metres) and reflectances (0–1).
     #[wasm_bindgen(js_name = setRoom)]
     pub fn set_room(&mut self, sx: f64, sy: f64, sz: f64, floor: f64, walls: f64, ceiling: f64) -> Result<(), JsError> {

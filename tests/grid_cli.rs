@@ -83,3 +83,33 @@ fn grid_rejects_bad_arguments_with_one_error_naming_them() {
     let out = Command::new(bin()).args(["grid", "/nonexistent/scene.json"]).output().unwrap();
     assert!(!out.status.success());
 }
+
+/// A scene with a luminaire tilted into the ceiling computes as before and says so on stderr, once per
+/// such luminaire; the office as shipped says nothing.
+#[test]
+fn grid_warns_of_a_luminaire_outside_the_room() {
+    let plain = Command::new(bin()).args(["grid", &office(), "--method", "point", "--spacing", "1"]).output().unwrap();
+    assert!(plain.status.success(), "{}", String::from_utf8_lossy(&plain.stderr));
+    assert!(!String::from_utf8_lossy(&plain.stderr).contains("warning"), "{}", String::from_utf8_lossy(&plain.stderr));
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(office()).unwrap()).unwrap();
+    v["luminaires"][1]["position"] = serde_json::json!([3.7, 1.8, 2.798]);
+    v["luminaires"][1].as_object_mut().unwrap().remove("nadir");
+    v["luminaires"][1].as_object_mut().unwrap().remove("c0");
+    v["luminaires"][1]["aim"] = serde_json::json!([0, 60]);
+    // (in the temporary folder, the photometry paths made absolute)
+    for l in v["luminaires"].as_array_mut().unwrap() {
+        let file = l["photometry"].as_str().unwrap().rsplit('/').next().unwrap().to_string();
+        l["photometry"] = serde_json::json!(format!("{}/public/luminaires/{file}", env!("CARGO_MANIFEST_DIR")));
+    }
+    let path = std::env::temp_dir().join(format!("polylight-grid-warning-{}.json", std::process::id()));
+    std::fs::write(&path, v.to_string()).unwrap();
+    let out = Command::new(bin()).arg("grid").arg(&path).args(["--method", "point", "--spacing", "1"]).output().unwrap();
+    std::fs::remove_file(&path).unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8_lossy(&out.stderr);
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("warning: ")).collect();
+    assert_eq!(lines.len(), 1, "{err}");
+    assert!(lines[0].starts_with("warning: luminaires[1] (eulumdat-luminance_sample_06.ldt): its luminous opening reaches ") && lines[0].contains(" m above the ceiling (z = "), "{}", lines[0]);
+    let w: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert!(w["e_avg_lx"].as_f64().unwrap() > 0.0, "{w}");
+}

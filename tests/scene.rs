@@ -203,3 +203,34 @@ fn aim_poses_a_luminaire_instead_of_nadir_and_c0() {
     let e = load(&v).err().expect("aim with nadir accepted");
     assert!(e.contains("luminaires[1].aim: give either aim or nadir and c0, not both (nadir is given too)"), "{e}");
 }
+
+/// A luminous polygon that leaves the room is named (luminaire, file, surface, by how much) and the
+/// scene still loads; one inside the room, or within the 5 mm slack, is not.
+#[test]
+fn placement_warnings_name_a_luminaire_outside_the_room() {
+    let s = load(&base()).unwrap();
+    assert!(s.placement_warnings().is_empty(), "{:?}", s.placement_warnings());
+    // recessed 2 mm below the ceiling and level: within the slack
+    let mut v = base();
+    v["luminaires"][0]["position"] = serde_json::json!([3, 2, 2.798]);
+    assert!(load(&v).unwrap().placement_warnings().is_empty());
+    // the same luminaire tilted 40°: its opening's upper edge goes into the ceiling
+    v["luminaires"][0]["aim"] = serde_json::json!([0, 40]);
+    let s = load(&v).unwrap();
+    let top = s.luminaires[0].luminaire.polygon.iter().map(|p| p.z).fold(f64::MIN, f64::max);
+    assert!(top > 2.8 + 0.005, "the test needs an opening that reaches the ceiling: top {top}");
+    let w = s.placement_warnings();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert_eq!(w[0].0, 0);
+    let want = format!("luminaires[0] (a.ldt): its luminous opening reaches {:.3} m above the ceiling (z = {top:.3} m)", top - 2.8);
+    assert!(w[0].1.starts_with(&want), "got '{}', want '{want}…'", w[0].1);
+    // moved through a wall (a given polygon), and below the floor: the surface crossed most is named
+    let mut v = base();
+    v["luminaires"][2]["position"] = serde_json::json!([6.05, 2, 2.7]);
+    v["luminaires"][2]["polygon"] = serde_json::json!([[5.95, 1.9, 2.7], [6.15, 1.9, 2.7], [6.15, 2.1, 2.7], [5.95, 2.1, 2.7]]);
+    v["luminaires"][1]["position"] = serde_json::json!([1, 2, -0.5]);
+    let w = load(&v).unwrap().placement_warnings();
+    assert_eq!(w.iter().map(|x| x.0).collect::<Vec<_>>(), vec![1, 2], "{w:?}");
+    assert!(w[0].1.contains("0.500 m below the floor (z = -0.500 m)"), "{}", w[0].1);
+    assert!(w[1].1.contains("0.150 m behind the wall x = 6 m (x = 6.150 m)"), "{}", w[1].1);
+}

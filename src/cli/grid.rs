@@ -258,6 +258,7 @@ fn run_inner(args: &[String]) -> Result<(), String> {
     }
     let scene_path = scene_path.ok_or_else(|| format!("missing SCENE.json\n{USAGE}"))?;
     let scene = Scene::load(std::path::Path::new(&scene_path))?;
+    crate::cli::print_placement_warnings(&scene);
     let wp = compute(&scene, method.unwrap_or(scene.method), height, spacing)?;
     if let Some(out) = csv {
         std::fs::write(&out, wp.csv()).map_err(|e| format!("{out}: cannot write: {e}"))?;

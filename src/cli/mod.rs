@@ -25,3 +25,11 @@ pub fn print_out(text: &str) -> bool {
         }
     }
 }
+
+/// The scene's [`crate::scene::Scene::placement_warnings`] on stderr, one `warning: …` line each (the
+/// scene still renders: light is direct and unoccluded, docs/conventions.md).
+pub fn print_placement_warnings(scene: &crate::scene::Scene) {
+    for (_, w) in scene.placement_warnings() {
+        eprintln!("warning: {w}");
+    }
+}

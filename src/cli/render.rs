@@ -91,6 +91,7 @@ pub const DEFAULT_REFERENCE_FRAMES: u32 = 1;
 fn run_inner(args: &[String]) -> Result<(), String> {
     let a = parse_args(args)?;
     let scene = Scene::load(&a.scene)?;
+    crate::cli::print_placement_warnings(&scene);
     let method = a.method.unwrap_or(scene.method);
     if a.view == View::Tiers && !matches!(method, Method::Auto { .. } | Method::AutoLtc { .. }) {
         return Err(format!("--view tiers shows auto's choice per pixel; the method is {} (give --method auto, auto:T or auto+ltc)", method.label()));

@@ -292,6 +292,19 @@ export function nudgeDelta(key: string, yawDeg: number | null, step: number): [n
   return d ? [d[0] + 0, d[1] + 0] : null;
 }
 
+/**
+ * A position on the placement grid: `v` rounded to a whole multiple of `step` metres (the page's
+ * `#snap`: 1 cm by default, so that a dragged or placed position reads as a designer would write it),
+ * then kept within [0, size] — a room side that is not a multiple of the step keeps its far wall
+ * reachable. Rounded to 0.1 mm after the multiple so that 3 × 0.1 reads 0.3. A step that is not a
+ * positive finite number snaps to 1 cm.
+ */
+export function snapTo(v: number, step: number, size: number): number {
+  const s = Number.isFinite(step) && step > 0 ? step : 0.01;
+  const q = Math.round(Math.round(v / s) * s * 1e4) / 1e4;
+  return clamp(q, 0, size) + 0;
+}
+
 export function wrapDeg(v: number): number {
   return ((v % 360) + 360) % 360;
 }

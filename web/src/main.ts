@@ -4,7 +4,7 @@ import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
   isPhotometryFile, isSceneFile, isGlossyMethod, splitMethod, joinMethod, methodParam, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
   sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel, dropPositions,
-  formatFrameError, EditHistory, withViewOf, sceneSummary, duplicateSpot, nudgeDelta, type FrameError, type Orbit,
+  formatFrameError, EditHistory, withViewOf, sceneSummary, duplicateSpot, nudgeDelta, snapTo, type FrameError, type Orbit,
 } from './logic.ts';
 import * as store from './store.ts';
 
@@ -251,9 +251,16 @@ function mountZ(): number {
   return s.room.size[2] - (MOUNT_OFFSET[m] ?? MOUNT_OFFSET.recessed);
 }
 
+/** The placement grid's step in metres (#snap). */
+function snapStep(): number {
+  return Number($<HTMLSelectElement>('snap').value);
+}
+
+/** Places library file `name` above (x, y), on the placement grid (#snap). */
 function place(name: string, x: number, y: number): void {
   try {
-    selectedLum = app!.addLuminaire(name, x, y, mountZ(), 0);
+    const size = scene().room.size;
+    selectedLum = app!.addLuminaire(name, snapTo(x, snapStep(), size[0]), snapTo(y, snapStep(), size[1]), mountZ(), 0);
   } catch (e) {
     showAlert(errText(e));
     return;
@@ -343,9 +350,8 @@ canvas.addEventListener('pointermove', (e) => {
     }
     if (l && q) {
       try {
-        // (in whole centimetres, so that a dragged position reads as a designer would write it)
-        const cm = (v: number, size: number) => clamp(Math.round(v * 100) / 100, 0, size);
-        const [x, y] = [cm(q[0], s.room.size[0]), cm(q[1], s.room.size[1])];
+        // on the placement grid (#snap, whole centimetres by default: logic.ts, snapTo)
+        const [x, y] = [snapTo(q[0], snapStep(), s.room.size[0]), snapTo(q[1], snapStep(), s.room.size[1])];
         app.moveLuminaire(selectedLum, x, y, l.position[2]);
         $<HTMLInputElement>('pos-x').value = x.toFixed(3);
         $<HTMLInputElement>('pos-y').value = y.toFixed(3);
@@ -451,12 +457,16 @@ function showSceneSummary(): void {
     return { flux_lm: item?.info.flux_lm ?? 0, watts: w > 0 ? w : null, dimming: l.dimming ?? 1 };
   });
   $('scene-summary').textContent = sceneSummary(lums, s.room.size[0] * s.room.size[1]);
-  renderSchedule(s);
+  const outside = JSON.parse(app.placementWarnings()) as { index: number; message: string }[];
+  const placement = $('placement');
+  placement.textContent = outside.map((w) => `⚠ ${w.message}`).join('\n');
+  placement.hidden = outside.length === 0;
+  renderSchedule(s, new Map(outside.map((w) => [w.index, w.message])));
 }
 
 /** The luminaire list: one line per placed luminaire (index, luminous centre, dimming, file), the
  * selected one marked; a click selects it and gives the picture the focus (for the arrow keys). */
-function renderSchedule(s: SceneJson = scene()): void {
+function renderSchedule(s: SceneJson = scene(), outside = new Map<number, string>()): void {
   $('schedule-count').textContent = `(${s.luminaires.length})`;
   $('schedule-list').replaceChildren(...s.luminaires.map((l, i) => {
     const li = document.createElement('li');
@@ -465,6 +475,13 @@ function renderSchedule(s: SceneJson = scene()): void {
     // (the position first: in a narrow panel the file name is what the ellipsis cuts)
     li.textContent = `#${i} x ${x} y ${y} h ${z} m${dim !== 1 ? ` · ${Math.round(dim * 1000) / 10} %` : ''} · ${l.photometry.split(/[\\/]/).pop() ?? l.photometry}`;
     li.title = l.photometry;
+    const w = outside.get(i);
+    if (w !== undefined) {
+      // a luminaire whose opening leaves the room (App.placementWarnings; #placement says how far)
+      li.classList.add('outside');
+      li.textContent = `⚠ ${li.textContent}`;
+      li.title = `${l.photometry}\n${w}`;
+    }
     li.dataset.index = String(i);
     li.setAttribute('aria-selected', String(i === selectedLum));
     li.addEventListener('click', () => {

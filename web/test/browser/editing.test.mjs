@@ -134,6 +134,26 @@ test('dragging a luminaire moves it and its light', async () => {
   assert.deepEqual(s1.camera, s0.camera);
   const after = await canvasPixels(page);
   assert.ok(box(after, to) > box(before, to) + 5, `new place ${box(before, to).toFixed(1)} → ${box(after, to).toFixed(1)}`);
+  // a coarser placement grid (#snap 25 cm): the next drag lands on it
+  await page.selectOption('#snap', '0.25');
+  const to2 = await seen(page, [1.6, 2.1, 0]);
+  await page.mouse.move(to[0], to[1]);
+  await page.mouse.down();
+  await page.mouse.move((to[0] + to2[0]) / 2, (to[1] + to2[1]) / 2, { steps: 3 });
+  await page.mouse.move(to2[0], to2[1], { steps: 3 });
+  await page.mouse.up();
+  await settle(page);
+  const p2 = (await sceneOf(page)).luminaires[0].position;
+  assert.ok(near(p2[0], 1.6, 0.2) && near(p2[1], 2.1, 0.2), `moved to ${p2}`);
+  for (const v of p2.slice(0, 2)) assert.equal(v * 4, Math.round(v * 4), `not on the 25 cm grid: ${p2}`);
+  // and so does a luminaire placed by a click (plan view: above the floor point), at 50 cm
+  await page.selectOption('#snap', '0.5');
+  await page.click('[data-luminaire="pear.ies"]');
+  const spot = await seen(page, [0.6, 0.4, 0]);
+  await page.mouse.click(spot[0], spot[1]);
+  await settle(page);
+  const p3 = (await sceneOf(page)).luminaires.at(-1).position;
+  assert.deepEqual(p3.slice(0, 2), [0.5, 0.5], `placed at ${p3}`);
   assert.deepEqual(errors, []);
   await context.close();
 });
@@ -448,6 +468,34 @@ test('the luminaire list shows every placed luminaire; a click selects it for th
   await settle(page);
   assert.equal(await items.count(), n - 1);
   assert.equal(await page.locator('#schedule-list li[aria-selected=true]').count(), 0);
+  assert.deepEqual(errors, []);
+  await context.close();
+});
+
+test('a luminaire tilted into the ceiling is named, in the list and under the summary, until it is back inside', async () => {
+  const { page, context, errors } = await openApp(env);
+  await planView(page);
+  assert.equal(await page.locator('#placement').isHidden(), true, 'the office has a luminaire outside the room');
+  await page.click('#schedule summary');
+  await page.locator('#schedule-list li').nth(0).click();
+  await page.selectOption('#mounting', 'recessed');
+  await settle(page);
+  assert.equal(await page.locator('#placement').isHidden(), true, 'recessed and level is inside the room');
+  await setInput(page, 'tilt', 50);
+  await settle(page);
+  const text = await page.locator('#placement').textContent();
+  const file = (await sceneOf(page)).luminaires[0].photometry.split('/').pop();
+  const m = new RegExp(`^⚠ luminaires\\[0\\] \\(${file.replace('.', '\\.')}\\): its luminous opening reaches ([\\d.]+) m above the ceiling \\(z = ([\\d.]+) m\\)`).exec(text);
+  assert.ok(m, `#placement: ${JSON.stringify(text)}`);
+  assert.ok(Math.abs(Number(m[2]) - Number(m[1]) - 2.8) < 0.0011, text);
+  assert.equal(await page.locator('#schedule-list li').nth(0).getAttribute('class'), 'outside');
+  assert.match(await page.locator('#schedule-list li').nth(0).textContent(), /^⚠ #0 /);
+  assert.equal(await page.locator('#schedule-list li.outside').count(), 1);
+  // level again: nothing named
+  await setInput(page, 'tilt', 0);
+  await settle(page);
+  assert.equal(await page.locator('#placement').isHidden(), true);
+  assert.equal(await page.locator('#schedule-list li.outside').count(), 0);
   assert.deepEqual(errors, []);
   await context.close();
 });

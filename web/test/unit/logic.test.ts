@@ -2,7 +2,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   isPhotometryFile, isSceneFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux,
-  sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions, duplicateSpot, nudgeDelta,
+  sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions, duplicateSpot, nudgeDelta, snapTo,
   formatPercent, formatFrameError, splitMethod, joinMethod, methodParam, EditHistory, editKey, withViewOf, sceneSummary,
 } from '../../src/logic.ts';
 
@@ -315,4 +315,22 @@ test('arrow keys move the selected luminaire along the world axis nearest to the
     assert.ok((r[0] * -Math.sin(y) + r[1] * Math.cos(y)) / 0.1 >= Math.SQRT1_2 - 1e-9, `${yaw}: right ${r}`);
     assert.ok((u[0] * -Math.cos(y) + u[1] * -Math.sin(y)) / 0.1 >= Math.SQRT1_2 - 1e-9, `${yaw}: up ${u}`);
   }
+});
+
+test('the placement grid rounds to whole multiples of its step within the room', () => {
+  assert.equal(snapTo(1.234, 0.01, 6), 1.23);
+  assert.equal(snapTo(1.236, 0.01, 6), 1.24);
+  assert.equal(snapTo(0.29, 0.1, 6), 0.3, 'three tenths read 0.3, not 0.30000000000000004');
+  assert.equal(snapTo(1.13, 0.25, 6), 1.25);
+  assert.equal(snapTo(1.12, 0.25, 6), 1);
+  assert.equal(snapTo(2.74, 0.5, 6), 2.5);
+  // the walls: never outside, a side that is no multiple keeps its wall reachable
+  assert.equal(snapTo(-0.2, 0.25, 6), 0);
+  assert.equal(snapTo(5.88, 0.25, 5.9), 5.9);
+  assert.equal(snapTo(7, 0.1, 6), 6);
+  assert.ok(Object.is(snapTo(-0.001, 0.01, 6), 0), 'no −0');
+  // a bad step is 1 cm
+  for (const bad of [0, -1, Number.NaN, Infinity]) assert.equal(snapTo(1.234, bad, 6), 1.23, String(bad));
+  // every multiple comes back as itself
+  for (let k = 0; k <= 24; k++) assert.equal(snapTo(k * 0.25, 0.25, 6), k * 0.25);
 });
