@@ -576,7 +576,9 @@ function syncSelection(): void {
     $<HTMLInputElement>('rotation').value = String(Math.round((rot ?? 0) * 1000) / 1000);
     $<HTMLInputElement>('tilt').value = String(Math.round((tilt ?? 0) * 1000) / 1000);
     const below = scene().room.size[2] - l.position[2];
-    $<HTMLSelectElement>('mounting').value = Math.abs(below - MOUNT_OFFSET.suspended) < 1e-6 ? 'suspended' : 'recessed';
+    // recessed or suspended where the height is theirs, else "other height" (typed, or from a scene file)
+    const mount = (Object.keys(MOUNT_OFFSET) as (keyof typeof MOUNT_OFFSET)[]).find((k) => Math.abs(below - MOUNT_OFFSET[k]) < 1e-6);
+    $<HTMLSelectElement>('mounting').value = mount ?? 'other';
   }
 }
 
@@ -696,6 +698,7 @@ function wireControls(): void {
     try {
       app!.moveLuminaire(selectedLum, l.position[0], l.position[1], z);
       clearAlert();
+      syncSelection(); // (the mounting select follows the height)
       changed();
     } catch (err) {
       showAlert(errText(err));

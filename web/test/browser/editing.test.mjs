@@ -238,6 +238,8 @@ test('rotate C0, mounting height (suspended, recessed, typed) and delete act on 
   await planView(page);
   const s0 = await sceneOf(page);
   const css = await selectInPlan(page, 0);
+  // the office hangs its luminaires 10 cm below the ceiling: neither recessed nor suspended
+  assert.equal(await page.inputValue('#mounting'), 'other');
   await setInput(page, 'rotation', 90);
   await settle(page);
   let s = await sceneOf(page);
@@ -259,10 +261,13 @@ test('rotate C0, mounting height (suspended, recessed, typed) and delete act on 
   await settle(page);
   s = await sceneOf(page);
   assert.ok(near(s.luminaires[0].position[2], zc - 0.002, 1e-9), `recessed z ${s.luminaires[0].position[2]}`);
+  assert.equal(await page.inputValue('#mounting'), 'recessed');
   await setInput(page, 'height', 2.1);
   await settle(page);
   s = await sceneOf(page);
   assert.ok(near(s.luminaires[0].position[2], 2.1, 1e-9));
+  // a typed height is neither: the select says so, and still offers both
+  assert.equal(await page.inputValue('#mounting'), 'other');
   // a height outside the room is refused with one alert, nothing changes
   await setInput(page, 'height', 9);
   await page.locator('[role=alert]').waitFor({ state: 'visible' });
