@@ -66,13 +66,24 @@ export function orbitZoom(o: Orbit, deltaY: number, min = 0.2, max = 100): Orbit
   return { ...o, distance: clamp(o.distance * Math.pow(1.1, deltaY / 100), min, max) };
 }
 
-/** Top-down plan camera: just under the ceiling, looking straight down, wide enough to see the floor. */
-export function planCamera(size: [number, number, number], aspect: number): Camera {
+/**
+ * Top-down plan camera: just under the ceiling, looking straight down, wide enough to see the floor —
+ * within the left `free` fraction of the picture's width (the part the panel does not cover; 0.6 to 1).
+ * Looking down −z with up +y, the picture's right is +x; at the floor, X = h·tan(fov/2)·aspect metres
+ * are half the picture's width, so the camera moves X·(1 − free) along +x to put the room's centre in
+ * the middle of the free part. It stays over the room (x ≤ size − 1 cm): from outside, the rays to
+ * the floor would cross a wall.
+ */
+export function planCamera(size: [number, number, number], aspect: number, free = 1): Camera {
   const [sx, sy, sz] = size;
   const h = Math.max(sz - 0.01, 0.1);
-  const halfY = Math.max(sy / 2, sx / 2 / Math.max(aspect, 1e-3)) * 1.05;
+  const a = Math.max(aspect, 1e-3);
+  const f = clamp(Number.isFinite(free) ? free : 1, 0.6, 1);
+  const halfY = Math.max(sy / 2, sx / 2 / (a * f)) * 1.05;
   const fov = clamp((2 * Math.atan(halfY / h) * 180) / Math.PI, 10, 150);
-  return { position: [sx / 2, sy / 2, h], target: [sx / 2, sy / 2, 0], up: [0, 1, 0], fov_y_deg: fov };
+  const halfX = h * Math.tan((fov * Math.PI) / 360) * a;
+  const cx = Math.max(sx / 2, Math.min(sx / 2 + halfX * (1 - f), sx - 0.01));
+  return { position: [cx, sy / 2, h], target: [cx, sy / 2, 0], up: [0, 1, 0], fov_y_deg: fov };
 }
 
 /** Luminaire positions of an array: rows × columns evenly over the room (centres of equal cells). */

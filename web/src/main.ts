@@ -548,11 +548,19 @@ function scheduleSave(): void {
   }, 300);
 }
 
+/** The fraction of the picture's width left of the panel (the plan view fits the room into it). */
+function freeFraction(): number {
+  const c = canvas.getBoundingClientRect();
+  const p = $('panel').getBoundingClientRect();
+  if (!(c.width > 0) || p.width === 0 || p.left <= c.left) return 1;
+  return Math.min(1, (p.left - c.left) / c.width);
+}
+
 function applyCamera(): void {
   const s = scene();
   // the full-size aspect (the same at every level of the progressive resolution)
   const [fw, fh] = fullSize();
-  const cam = plan ? planCamera(s.room.size, fw / fh) : orbitCamera(orbit);
+  const cam = plan ? planCamera(s.room.size, fw / fh, freeFraction()) : orbitCamera(orbit);
   try {
     app!.setCamera(JSON.stringify(cam));
   } catch (e) {

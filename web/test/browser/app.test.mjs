@@ -75,8 +75,10 @@ test('the office is lit: the floor under a luminaire is brighter than the corner
   }
   assert.ok(corners.length >= 2, 'fewer than two floor corners in view');
   const maxCorner = Math.max(...corners);
+  // the surface right under a luminaire: the floor, or the top of a box (the desk) standing there
+  const top = ([x, y]) => Math.max(0, ...(scene.boxes ?? []).filter((b) => x > b.min[0] && x < b.max[0] && y > b.min[1] && y < b.max[1]).map((b) => b.max[2]));
   for (const l of scene.luminaires) {
-    const under = box(img, await seen(page, [l.position[0], l.position[1], 0]));
+    const under = box(img, await seen(page, [l.position[0], l.position[1], top(l.position)]));
     assert.ok(under > maxCorner + 10, `under ${l.position}: ${under.toFixed(1)} vs corners ${corners.map((v) => v.toFixed(1))}`);
   }
   assert.ok(maxCorner > 0.5, 'corners are black: is the room lit at all?');

@@ -136,7 +136,7 @@ test('dragging a luminaire moves it and its light', async () => {
   assert.ok(box(after, to) > box(before, to) + 5, `new place ${box(before, to).toFixed(1)} → ${box(after, to).toFixed(1)}`);
   // a coarser placement grid (#snap 25 cm): the next drag lands on it
   await page.selectOption('#snap', '0.25');
-  const to2 = await seen(page, [1.6, 2.1, 0]);
+  const to2 = await seen(page, [4.6, 3.1, 0]); // (off the desk: its top would take the drag)
   await page.mouse.move(to[0], to[1]);
   await page.mouse.down();
   await page.mouse.move((to[0] + to2[0]) / 2, (to[1] + to2[1]) / 2, { steps: 3 });
@@ -144,7 +144,7 @@ test('dragging a luminaire moves it and its light', async () => {
   await page.mouse.up();
   await settle(page);
   const p2 = (await sceneOf(page)).luminaires[0].position;
-  assert.ok(near(p2[0], 1.6, 0.2) && near(p2[1], 2.1, 0.2), `moved to ${p2}`);
+  assert.ok(near(p2[0], 4.6, 0.2) && near(p2[1], 3.1, 0.2), `moved to ${p2}`);
   for (const v of p2.slice(0, 2)) assert.equal(v * 4, Math.round(v * 4), `not on the 25 cm grid: ${p2}`);
   // and so does a luminaire placed by a click (plan view: above the floor point), at 50 cm
   await page.selectOption('#snap', '0.5');

@@ -80,6 +80,36 @@ test('plan camera looks straight down and sees the whole floor', () => {
   }
 });
 
+test('the plan camera fits the floor into the part of the picture the panel leaves free', () => {
+  // the floor's corners in the picture, as fractions of its width and height from the left and top
+  const onPicture = (c: ReturnType<typeof planCamera>, aspect: number, [x, y]: [number, number]): [number, number] => {
+    const h = c.position[2];
+    const halfY = h * Math.tan((c.fov_y_deg * Math.PI) / 360);
+    return [0.5 + (x - c.position[0]) / (2 * halfY * aspect), 0.5 - (y - c.position[1]) / (2 * halfY)];
+  };
+  for (const size of [[6, 4, 2.8], [12, 3, 3], [3, 12, 2.5], [2, 10, 2.8]] as [number, number, number][]) {
+    for (const aspect of [0.6, 1, 16 / 9, 2.5]) {
+      for (const free of [1, 0.9, 0.75, 0.6]) {
+        const c = planCamera(size, aspect, free);
+        assert.deepEqual([c.position[1], c.target[1], c.target[0]], [size[1] / 2, size[1] / 2, c.position[0]], 'looks straight down');
+        assert.ok(c.position[0] >= size[0] / 2 && c.position[0] < size[0], `over the room: ${c.position} in ${size}`);
+        for (const corner of [[0, 0], [size[0], 0], [0, size[1]], [size[0], size[1]]] as [number, number][]) {
+          const [u, v] = onPicture(c, aspect, corner);
+          const tag = `${size} aspect ${aspect} free ${free}: corner ${corner} at ${u.toFixed(3)}, ${v.toFixed(3)}`;
+          // (a field of view at its 150° limit shows less: a long room under a low ceiling)
+          if (c.fov_y_deg < 150) assert.ok(u >= 0 && u <= free + 1e-9 && v >= 0 && v <= 1, tag);
+        }
+        // centred in the free part unless that would take the camera out of the room
+        const [uc] = onPicture(c, aspect, [size[0] / 2, size[1] / 2]);
+        if (c.position[0] < size[0] - 0.01 - 1e-9) assert.ok(Math.abs(uc - free / 2) < 1e-9, `${size} ${aspect} ${free}: centre at ${uc}`);
+      }
+    }
+  }
+  // no panel (or a bad fraction) is the whole picture, and less than 0.6 is 0.6
+  assert.deepEqual(planCamera([6, 4, 2.8], 1.5, Number.NaN), planCamera([6, 4, 2.8], 1.5));
+  assert.deepEqual(planCamera([6, 4, 2.8], 1.5, 0.2), planCamera([6, 4, 2.8], 1.5, 0.6));
+});
+
 test('array positions fill cells evenly', () => {
   const p = arrayPositions([6, 4, 3], 2, 3, 2.9);
   assert.equal(p.length, 6);
