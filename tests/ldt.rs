@@ -569,10 +569,8 @@ fn truncated_files_name_the_missing_line() {
     let lines: Vec<&str> = t.lines().collect();
     assert_eq!(lines.len(), 70);
     let cut = |n: usize| lines[..n].join("\n") + "\n";
-    assert_eq!(
-        err_of(""),
-        "line 1: company identification is missing: the file ends at line 0"
-    );
+    assert_eq!(err_of(""), "the file is empty");
+    assert_err(&cut(1), 2, "Ityp (type indicator)");
     assert_err(&cut(3), 4, "Mc (number of C planes)");
     assert_err(&cut(10), 11, "file name");
     assert_err(&cut(25), 26, "number of lamp sets");
@@ -762,4 +760,16 @@ fn isym1_tolerates_unordered_c_angles() {
     // ... but not for a symmetry that uses the angles
     let t = with_line(&read("synthetic_isym2.ldt"), 44, "0");
     assert_err(&t, 44, "C angle 2 of 8");
+}
+
+/// An empty file (or one of blank lines) is told so, as the IES reader tells it, not that line 1 or 2 lacks
+/// a field.
+#[test]
+fn an_empty_file_is_called_empty() {
+    for text in ["", "\n", "\r\n \r\n\t\n", "   "] {
+        let e = err_of(text);
+        assert_eq!(e, "the file is empty", "{text:?}");
+    }
+    // a file with only its first line still names the field it lacks
+    assert!(err_of("Company\n").contains("Ityp"), "{}", err_of("Company\n"));
 }

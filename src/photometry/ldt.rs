@@ -98,6 +98,10 @@ const MAX_DIM_MM: f64 = 1e6;
 pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
     let text = super::text::decode(bytes);
     let lines = split_lines(&text);
+    // (as the IES reader says it: not "company identification is missing: the file ends at line 0")
+    if lines.iter().all(|l| l.trim().is_empty()) {
+        return Err(ParseError::new(0, "the file is empty"));
+    }
     let mut r = Reader {
         lines: &lines,
         next: 0,
