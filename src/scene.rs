@@ -465,19 +465,21 @@ impl Scene {
         self.luminaires.iter().map(|l| l.luminaire.clone()).collect()
     }
 
-    /// Luminaires whose luminous polygon leaves the room by more than [`PLACEMENT_SLACK_M`]: a recessed
-    /// luminaire tilted into the ceiling, one moved through a wall or below the floor. The scene stays
-    /// valid (light is direct and unoccluded, docs/conventions.md "Units and world", so such a luminaire
-    /// still lights the room, part of it from outside — what no installation does); each such luminaire gets one line
-    /// naming it (`luminaires[i]`, its file) and the surface it crosses most, by how much.
+    /// Luminaires whose luminous polygon leaves the room, or enters a box (the desk), by more than
+    /// [`PLACEMENT_SLACK_M`]: a recessed luminaire tilted into the ceiling, one moved through a wall,
+    /// below the floor or into the furniture. The scene stays valid (light is direct and unoccluded,
+    /// docs/conventions.md "Units and world", so such a luminaire still lights the room, part of it
+    /// from where no installation could); each such luminaire gets one
+    /// line naming it (`luminaires[i]`, its file) and the surface it crosses most, by how much.
     pub fn placement_warnings(&self) -> Vec<(usize, String)> {
         let s = self.room.size;
         let mut out = Vec::new();
         for (i, sl) in self.luminaires.iter().enumerate() {
-            // the largest excursion over the polygon's vertices and the centre: (metres outside,
-            // axis 0/1/2, which side: the 0 bound or the room's extent, the coordinate reached)
+            let points = || sl.luminaire.polygon.iter().chain(std::iter::once(&sl.luminaire.position));
+            // the largest excursion out of the room over the polygon's vertices and the centre:
+            // (metres outside, axis 0/1/2, which side: the 0 bound or the room's extent, the coordinate)
             let mut worst = (PLACEMENT_SLACK_M, 3usize, false, 0.0);
-            for v in sl.luminaire.polygon.iter().chain(std::iter::once(&sl.luminaire.position)) {
+            for v in points() {
                 for axis in 0..3 {
                     for (by, high) in [(-v[axis], false), (v[axis] - s[axis], true)] {
                         if by > worst.0 {
@@ -486,7 +488,30 @@ impl Scene {
                     }
                 }
             }
+            // the deepest point inside a box: its distance to the box's nearest face
+            let mut inside = (PLACEMENT_SLACK_M, usize::MAX);
+            for (k, b) in self.boxes.iter().enumerate() {
+                for v in points() {
+                    let depth = (0..3).map(|a| (v[a] - b.min[a]).min(b.max[a] - v[a])).fold(f64::INFINITY, f64::min);
+                    if depth > inside.0 {
+                        inside = (depth, k);
+                    }
+                }
+            }
+            let file = sl.photometry_path.rsplit(['/', '\\']).next().unwrap_or(&sl.photometry_path);
             let (by, axis, high, at) = worst;
+            if inside.1 != usize::MAX && inside.0 > by {
+                let (depth, k) = inside;
+                let b = &self.boxes[k];
+                out.push((
+                    i,
+                    format!(
+                        "luminaires[{i}] ({file}): its luminous opening reaches {depth:.3} m into boxes[{k}] (x {}–{}, y {}–{}, z {}–{} m); the part inside it still lights the room",
+                        b.min.x, b.max.x, b.min.y, b.max.y, b.min.z, b.max.z
+                    ),
+                ));
+                continue;
+            }
             if axis == 3 {
                 continue;
             }
@@ -495,7 +520,6 @@ impl Scene {
                 (2, false) => "below the floor".to_string(),
                 (a, h) => format!("behind the wall {} = {} m", ['x', 'y'][a], if h { s[a] } else { 0.0 }),
             };
-            let file = sl.photometry_path.rsplit(['/', '\\']).next().unwrap_or(&sl.photometry_path);
             out.push((
                 i,
                 format!(

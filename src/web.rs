@@ -436,8 +436,8 @@ impl App {
         self.scene.luminaires.len()
     }
 
-    /// The luminaires whose luminous polygon leaves the room (`Scene::placement_warnings`: a recessed
-    /// luminaire tilted into the ceiling, one through a wall), as JSON `[{"index": i, "message": "…"}]`.
+    /// The luminaires whose luminous polygon leaves the room or enters a box (`Scene::placement_warnings`:
+    /// a recessed luminaire tilted into the ceiling, one through a wall), as JSON `[{"index": i, "message": "…"}]`.
     #[wasm_bindgen(js_name = placementWarnings)]
     pub fn placement_warnings(&self) -> String {
         let w: Vec<Value> = self.scene.placement_warnings().into_iter().map(|(i, m)| json!({ "index": i, "message": m })).collect();

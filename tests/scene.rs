@@ -233,4 +233,18 @@ fn placement_warnings_name_a_luminaire_outside_the_room() {
     assert_eq!(w.iter().map(|x| x.0).collect::<Vec<_>>(), vec![1, 2], "{w:?}");
     assert!(w[0].1.contains("0.500 m below the floor (z = -0.500 m)"), "{}", w[0].1);
     assert!(w[1].1.contains("0.150 m behind the wall x = 6 m (x = 6.150 m)"), "{}", w[1].1);
+    // lowered into the desk (boxes[0]: 2–3.6 × 1.5–2.3 × 0–0.75 m): the depth to its nearest face; on
+    // its top, or within the slack of it, nothing
+    let mut v = base();
+    v["luminaires"][2].as_object_mut().unwrap().remove("polygon");
+    v["luminaires"][2]["position"] = serde_json::json!([3, 1.9, 0.5]);
+    let w = load(&v).unwrap().placement_warnings();
+    assert_eq!(w.len(), 1, "{w:?}");
+    assert_eq!(w[0].0, 2);
+    // (the deepest point is the centre, 0.25 m under the top and farther from every other face)
+    assert!(w[0].1.starts_with("luminaires[2] (a.ldt): its luminous opening reaches 0.250 m into boxes[0] (x 2–3.6, y 1.5–2.3, z 0–0.75 m)"), "{}", w[0].1);
+    for z in [0.75, 0.748, 0.9] {
+        v["luminaires"][2]["position"] = serde_json::json!([3, 1.9, z]);
+        assert!(load(&v).unwrap().placement_warnings().is_empty(), "at z {z}");
+    }
 }
