@@ -587,6 +587,10 @@ function syncSelection(): void {
     // recessed or suspended where the height is theirs, else "other height" (typed, or from a scene file)
     const mount = (Object.keys(MOUNT_OFFSET) as (keyof typeof MOUNT_OFFSET)[]).find((k) => Math.abs(below - MOUNT_OFFSET[k]) < 1e-6);
     $<HTMLSelectElement>('mounting').value = mount ?? 'other';
+  } else if ($<HTMLSelectElement>('mounting').value === 'other') {
+    // nothing selected: the select is how the next placed luminaire is mounted (mountZ), which
+    // "other height" is not
+    $<HTMLSelectElement>('mounting').value = 'recessed';
   }
 }
 

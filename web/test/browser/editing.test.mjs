@@ -282,6 +282,8 @@ test('rotate C0, mounting height (suspended, recessed, typed) and delete act on 
   s = await sceneOf(page);
   assert.deepEqual(s.luminaires.map((l) => l.position), kept);
   assert.equal(await page.locator('#selected-name').textContent(), 'no luminaire selected');
+  // (the luminaire at "other height" is gone: the select reads what the next placement gets)
+  assert.equal(await page.inputValue('#mounting'), 'recessed');
   // the office's third luminaire (1.2, 3.0), now index 1
   await selectInPlan(page, 1);
   await page.focus('#viewport');
