@@ -477,56 +477,48 @@ impl Scene {
         for (i, sl) in self.luminaires.iter().enumerate() {
             let points = || sl.luminaire.polygon.iter().chain(std::iter::once(&sl.luminaire.position));
             // the largest excursion out of the room over the polygon's vertices and the centre:
-            // (metres outside, axis 0/1/2, which side: the 0 bound or the room's extent, the coordinate)
-            let mut worst = (PLACEMENT_SLACK_M, 3usize, false, 0.0);
+            // (metres outside, axis 0/1/2, whether past the room's extent rather than 0, the coordinate)
+            let mut outside: Option<(f64, usize, bool, f64)> = None;
+            // the deepest point inside a box: (its distance to the box's nearest face, the box)
+            let mut inside: Option<(f64, usize)> = None;
             for v in points() {
                 for axis in 0..3 {
                     for (by, high) in [(-v[axis], false), (v[axis] - s[axis], true)] {
-                        if by > worst.0 {
-                            worst = (by, axis, high, v[axis]);
+                        if by > outside.map_or(PLACEMENT_SLACK_M, |o| o.0) {
+                            outside = Some((by, axis, high, v[axis]));
                         }
                     }
                 }
-            }
-            // the deepest point inside a box: its distance to the box's nearest face
-            let mut inside = (PLACEMENT_SLACK_M, usize::MAX);
-            for (k, b) in self.boxes.iter().enumerate() {
-                for v in points() {
+                for (k, b) in self.boxes.iter().enumerate() {
                     let depth = (0..3).map(|a| (v[a] - b.min[a]).min(b.max[a] - v[a])).fold(f64::INFINITY, f64::min);
-                    if depth > inside.0 {
-                        inside = (depth, k);
+                    if depth > inside.map_or(PLACEMENT_SLACK_M, |d| d.0) {
+                        inside = Some((depth, k));
                     }
                 }
             }
             let file = sl.photometry_path.rsplit(['/', '\\']).next().unwrap_or(&sl.photometry_path);
-            let (by, axis, high, at) = worst;
-            if inside.1 != usize::MAX && inside.0 > by {
-                let (depth, k) = inside;
-                let b = &self.boxes[k];
-                out.push((
-                    i,
+            let message = match (outside, inside) {
+                (o, Some((depth, k))) if o.is_none_or(|o| depth > o.0) => {
+                    let b = &self.boxes[k];
                     format!(
                         "luminaires[{i}] ({file}): its luminous opening reaches {depth:.3} m into boxes[{k}] (x {}–{}, y {}–{}, z {}–{} m); the part inside it still lights the room",
                         b.min.x, b.max.x, b.min.y, b.max.y, b.min.z, b.max.z
-                    ),
-                ));
-                continue;
-            }
-            if axis == 3 {
-                continue;
-            }
-            let surface = match (axis, high) {
-                (2, true) => "above the ceiling".to_string(),
-                (2, false) => "below the floor".to_string(),
-                (a, h) => format!("behind the wall {} = {} m", ['x', 'y'][a], if h { s[a] } else { 0.0 }),
+                    )
+                }
+                (Some((by, axis, high, at)), _) => {
+                    let surface = match (axis, high) {
+                        (2, true) => "above the ceiling".to_string(),
+                        (2, false) => "below the floor".to_string(),
+                        (a, h) => format!("behind the wall {} = {} m", ['x', 'y'][a], if h { s[a] } else { 0.0 }),
+                    };
+                    format!(
+                        "luminaires[{i}] ({file}): its luminous opening reaches {by:.3} m {surface} ({} = {at:.3} m); the part outside the room still lights it",
+                        ['x', 'y', 'z'][axis]
+                    )
+                }
+                _ => continue,
             };
-            out.push((
-                i,
-                format!(
-                    "luminaires[{i}] ({file}): its luminous opening reaches {by:.3} m {surface} ({} = {at:.3} m); the part outside the room still lights it",
-                    ['x', 'y', 'z'][axis]
-                ),
-            ));
+            out.push((i, message));
         }
         out
     }
