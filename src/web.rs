@@ -1060,9 +1060,6 @@ fn same_camera(a: &Camera, b: &Camera) -> bool {
     a.position == b.position && a.target == b.target && a.up == b.up && a.fov_y_deg == b.fov_y_deg
 }
 
-/// Gives the scene luminaire `l` (JSON) the pose (`nadir`, `c0`), both unit and orthogonal; an
-/// explicit polygon turns with it, rigidly about the luminous centre: the rotation taking the old frame
-/// (c0, c0 × nadir, nadir; docs/conventions.md) to the new one.
 /// Moves a scene-JSON luminaire so that its luminous centre is at `to`; an explicit polygon moves with it.
 fn relocate(l: &mut Value, to: DVec3) {
     let from = vec3(&l["position"]).unwrap_or(DVec3::ZERO);
@@ -1075,6 +1072,9 @@ fn relocate(l: &mut Value, to: DVec3) {
     }
 }
 
+/// Gives the scene luminaire `l` (JSON) the pose (`nadir`, `c0`), both unit and orthogonal; an
+/// explicit polygon turns with it, rigidly about the luminous centre: the rotation taking the old frame
+/// (c0, c0 × nadir, nadir; docs/conventions.md) to the new one.
 fn repose(l: &mut Value, nadir: DVec3, c0: DVec3) {
     let frame = |n: DVec3, c: DVec3| [c, c.cross(n), n];
     let n_old = vec3(&l["nadir"]).unwrap_or(DVec3::NEG_Z).normalize_or(DVec3::NEG_Z);
