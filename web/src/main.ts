@@ -583,7 +583,7 @@ function syncSelection(): void {
     const [rot, tilt] = app!.luminaireAim(selectedLum);
     $<HTMLInputElement>('rotation').value = String(Math.round((rot ?? 0) * 1000) / 1000);
     $<HTMLInputElement>('tilt').value = String(Math.round((tilt ?? 0) * 1000) / 1000);
-    const below = scene().room.size[2] - l.position[2];
+    const below = s.room.size[2] - l.position[2];
     // recessed or suspended where the height is theirs, else "other height" (typed, or from a scene file)
     const mount = (Object.keys(MOUNT_OFFSET) as (keyof typeof MOUNT_OFFSET)[]).find((k) => Math.abs(below - MOUNT_OFFSET[k]) < 1e-6);
     $<HTMLSelectElement>('mounting').value = mount ?? 'other';
@@ -801,8 +801,8 @@ function wireControls(): void {
       const l = s?.luminaires[selectedLum];
       if (d && s && l) {
         e.preventDefault();
-        // (rounded to 0.1 mm, so that steps from a typed position stay on its grid)
-        const at = (v: number, size: number) => Math.round(clamp(v, 0, size) * 1e4) / 1e4;
+        // (on a 0.1 mm grid, so that steps from a typed position stay on its grid)
+        const at = (v: number, size: number) => snapTo(v, 1e-4, size);
         try {
           app!.moveLuminaire(selectedLum, at(l.position[0] + d[0], s.room.size[0]), at(l.position[1] + d[1], s.room.size[1]), l.position[2]);
           clearAlert();
