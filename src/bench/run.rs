@@ -458,12 +458,7 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: 
         // Accuracy: at sampled pixels of the first size, GPU values against the CPU reference at the
         // pixels' world points.
         let (w0, h0) = sizes[0];
-        r.resize(w0, h0)?;
-        r.set_scene(&room.scene)?;
-        r.set_method(Method::Point);
-        r.reset();
-        r.accumulate(1)?;
-        let (gp, gn) = pollster::block_on(r.read_gbuffer())?;
+        let (gp, gn) = point_gbuffer(&mut r, &room.scene, (w0, h0))?;
         let (sx, sy) = if quick { (16, 9) } else { (48, 27) };
         let mut idx = Vec::new();
         for j in 0..sy {
@@ -522,6 +517,17 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: 
     auto_tiers_images(cx, &mut r, rooms, sizes[0])
 }
 
+/// The G-buffer (world position and normal per pixel) of `scene` at `(w, h)`, drawn by one `point`
+/// frame: the pixels whose world points the accuracy rows and the tiers images evaluate.
+fn point_gbuffer(r: &mut Renderer, scene: &Scene, (w, h): (u32, u32)) -> Result<(Vec<[f32; 4]>, Vec<[f32; 4]>), String> {
+    r.resize(w, h)?;
+    r.set_scene(scene)?;
+    r.set_method(Method::Point);
+    r.reset();
+    r.accumulate(1)?;
+    pollster::block_on(r.read_gbuffer())
+}
+
 /// Where `auto` spends its time: its tiers view (`View::Tiers`) of office-24 (`--quick`: the office,
 /// its only room) at the first size, per `auto` tolerance of the bench, into `cx.tiers`. After every
 /// timing: on lavapipe (Mesa 22.3.6) an offscreen draw (`draw_to_rgba8`) made the timestamp readings
@@ -530,12 +536,7 @@ fn gpu_cases(cx: &mut Ctx, methods: &[Method], rooms: &[GpuRoom], glossy_rooms: 
 /// the glossy rooms.
 fn auto_tiers_images(cx: &mut Ctx, r: &mut Renderer, rooms: &[GpuRoom], (w0, h0): (u32, u32)) -> Result<(), String> {
     let Some(room) = rooms.iter().find(|r| r.name == "office-24").or(rooms.first()) else { return Ok(()) };
-    r.resize(w0, h0)?;
-    r.set_scene(&room.scene)?;
-    r.set_method(Method::Point);
-    r.reset();
-    r.accumulate(1)?;
-    let (gp, _) = pollster::block_on(r.read_gbuffer())?;
+    let (gp, _) = point_gbuffer(r, &room.scene, (w0, h0))?;
     for m in bench_methods().iter().filter(|m| matches!(m, Method::Auto { .. })) {
         r.set_method(*m);
         r.reset();
@@ -583,12 +584,7 @@ fn gpu_glossy(cx: &mut Ctx, r: &mut Renderer, qs: Option<&Timer>, rooms: &[GpuRo
     let timer = timer_name(qs);
     for room in rooms {
         let (w0, h0) = sizes[0];
-        r.resize(w0, h0)?;
-        r.set_scene(&room.scene)?;
-        r.set_method(Method::Point);
-        r.reset();
-        r.accumulate(1)?;
-        let (gp, gn) = pollster::block_on(r.read_gbuffer())?;
+        let (gp, gn) = point_gbuffer(r, &room.scene, (w0, h0))?;
         let mut lum_of = Vec::new();
         for m in GLOSSY_GPU_METHODS {
             r.set_method(m);
