@@ -782,8 +782,10 @@ impl App {
         best.0
     }
 
-    /// What the picture shows at pixel (px, py): a Promise of `{"lux", "point", "normal"}` read back
-    /// from the GPU (the current method's illuminance and the G-buffer) — with `auto` and `auto+ltc`
+    /// What the picture shows at pixel (px, py): a Promise of `{"lux", "luminance_cd_m2", "reflectance",
+    /// "point", "normal"}` read back from the GPU (the current method's illuminance, the luminance
+    /// towards the camera that the luminance view shows — ρE/π plus the glossy methods' specular term
+    /// — and the G-buffer: the surface's diffuse reflectance ρ, its point and normal) — with `auto` and `auto+ltc`
     /// also `"auto_tiers": {"gauss", "near", "clipped"}`, how many luminaires each of its tiers took
     /// there (the tiers view) —, or null where no surface is seen. The renderer stays usable while the
     /// read is pending.
@@ -797,11 +799,18 @@ impl App {
         };
         let auto = matches!(self.scene.method, Method::Auto { .. } | Method::AutoLtc { .. });
         wasm_bindgen_futures::future_to_promise(async move {
-            let (e, p, n, t) = read.map_err(|e| JsValue::from(JsError::new(&e)))?.finish_with_tiers().await.map_err(|e| JsValue::from(JsError::new(&e)))?;
+            let px = read.map_err(|e| JsValue::from(JsError::new(&e)))?.finish_pixel().await.map_err(|e| JsValue::from(JsError::new(&e)))?;
+            let (p, n, t) = (px.point, px.normal, px.tiers);
             if p[3] < 0.0 {
                 return Ok(JsValue::NULL);
             }
-            let mut v = json!({ "lux": e, "point": [p[0], p[1], p[2]], "normal": [n[0], n[1], n[2]] });
+            let mut v = json!({
+                "lux": px.lux,
+                "luminance_cd_m2": px.luminance_cd_m2(),
+                "reflectance": p[3],
+                "point": [p[0], p[1], p[2]],
+                "normal": [n[0], n[1], n[2]],
+            });
             if auto {
                 // how many luminaires auto's tiers took there (the tiers view)
                 v["auto_tiers"] = json!({ "gauss": t[0], "near": t[1], "clipped": t[2] });

@@ -608,5 +608,21 @@ fn luminance_view_is_the_false_colour_of_the_surface_luminance() {
         }
         eprintln!("{}: luminance view over {n} pixels, worst channel difference {worst}/255", m.name());
         assert!(n > 500 && worst <= 2, "{}: {worst}", m.name());
+        // the one-pixel read (the page's hover read-out, App.pixelInfo) says the same numbers
+        let (mut read, mut glossy) = (0, 0);
+        for i in (0..e.len()).step_by(37) {
+            let (x, y) = ((i % 40) as u32, (i / 40) as u32);
+            let p = pollster::block_on(r.read_pixel_detached(x, y).unwrap().finish_pixel()).unwrap();
+            assert_eq!(p.point, gp[i], "pixel ({x}, {y})");
+            assert_eq!((p.lux, p.specular_cd_m2), (e[i], spec[i]), "pixel ({x}, {y})");
+            if gp[i][3] < 0.0 {
+                continue;
+            }
+            let l = gp[i][3] * e[i].max(0.0) / std::f32::consts::PI + spec[i].max(0.0);
+            assert!((p.luminance_cd_m2() - l).abs() <= 1e-6 * l.max(1.0), "pixel ({x}, {y}): {} against {l}", p.luminance_cd_m2());
+            read += 1;
+            glossy += usize::from(spec[i] > 0.0);
+        }
+        assert!(read > 15 && (m == Method::Cubature || glossy > 0), "{}: {read} pixels read, {glossy} with a reflection", m.name());
     }
 }

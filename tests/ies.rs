@@ -284,6 +284,27 @@ fn type_b_is_resampled_to_type_c() {
 }
 
 #[test]
+fn type_a_and_b_tables_short_of_the_standard_ranges_say_what_reads_dark() {
+    // the standard ranges (V −90…90, H −90…90 or 0…90 laterally symmetric): no coverage warning
+    for name in ["synthetic_type_b.ies", "synthetic_type_a.ies"] {
+        let p = load(name);
+        assert!(!p.warnings.iter().any(|w| w.contains("do not span")), "{name}: {:?}", p.warnings);
+    }
+    // type B with vertical angles 0…90 and horizontal 0…90 (laterally symmetric): V < 0 is dark, said once
+    let b = "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 3 2 2 2 0.2 0.2 0\n1 1 100\n0 45 90\n0 90\n100 100 100\n100 100 100\n";
+    let p = parse_str(b).unwrap();
+    let v: Vec<_> = p.warnings.iter().filter(|w| w.contains("do not span")).collect();
+    assert_eq!(v.len(), 1, "{:?}", p.warnings);
+    assert!(v[0].contains("type B vertical angles 0–90°") && v[0].contains("dark"), "{}", v[0]);
+    // V < 0 is the C180 side of nadir (docs/conventions.md, type B's V turns nadir towards C0)
+    assert!(p.intensity(0.0, 30.0) > 99.0 && p.intensity(180.0, 30.0) == 0.0, "{} {}", p.intensity(0.0, 30.0), p.intensity(180.0, 30.0));
+    // type A whose horizontal angles stop at 45°: the horizontal range is named
+    let a = "IESNA:LM-63-2002\nTILT=NONE\n1 -1 1 3 2 3 2 0.2 0.2 0\n1 1 100\n-90 0 90\n-45 45\n100 100 100\n100 100 100\n";
+    let p = parse_str(a).unwrap();
+    assert!(p.warnings.iter().any(|w| w.contains("type A horizontal angles -45–45° do not span −90…90°")), "{:?}", p.warnings);
+}
+
+#[test]
 fn type_a_is_resampled_to_type_c() {
     let p = load("synthetic_type_a.ies");
     p.validate().unwrap();

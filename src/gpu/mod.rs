@@ -1247,6 +1247,7 @@ impl Renderer {
         enc.copy_buffer_to_buffer(&self.gnrm, i * 16, &staging, 16, 16);
         enc.copy_buffer_to_buffer(&self.accum, i * 4, &staging, 32, 4);
         enc.copy_buffer_to_buffer(&self.auto_tiers, i * 4, &staging, 36, 4);
+        enc.copy_buffer_to_buffer(&self.spec_accum, i * 4, &staging, 40, 4);
         self.queue.submit([enc.finish()]);
         let inv = if self.frames > 0 { 1.0 / self.frames as f32 } else { 0.0 };
         Ok(PixelRead { device: self.device.clone(), staging, inv })
@@ -1394,15 +1395,44 @@ pub struct PixelRead {
 impl PixelRead {
     /// (illuminance in lux, G-buffer point with w = reflectance or w < 0 for no surface, normal).
     pub async fn finish(self) -> Result<(f32, [f32; 4], [f32; 4]), String> {
-        self.finish_with_tiers().await.map(|(e, p, n, _)| (e, p, n))
+        self.finish_pixel().await.map(|p| (p.lux, p.point, p.normal))
     }
 
-    /// [`PixelRead::finish`] and `auto`'s tiers there ([`Renderer::read_auto_tiers`]).
-    pub async fn finish_with_tiers(self) -> Result<(f32, [f32; 4], [f32; 4], [u32; 3]), String> {
+    /// Everything the picture shows at the pixel ([`Pixel`]).
+    pub async fn finish_pixel(self) -> Result<Pixel, String> {
         let raw = map_read(&self.device, &self.staging).await?;
         let f: &[f32] = bytemuck::cast_slice(&raw);
         let t = f[9].to_bits();
-        Ok((f[8] * self.inv, [f[0], f[1], f[2], f[3]], [f[4], f[5], f[6], f[7]], [t & 1023, (t >> 10) & 1023, (t >> 20) & 1023]))
+        Ok(Pixel {
+            lux: f[8] * self.inv,
+            point: [f[0], f[1], f[2], f[3]],
+            normal: [f[4], f[5], f[6], f[7]],
+            tiers: [t & 1023, (t >> 10) & 1023, (t >> 20) & 1023],
+            specular_cd_m2: f[10] * self.inv,
+        })
+    }
+}
+
+/// One pixel read back ([`PixelRead::finish_pixel`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Pixel {
+    /// The current method's illuminance (lux, the mean over the accumulated frames).
+    pub lux: f32,
+    /// The G-buffer's world point, w = the surface's reflectance ρ (w < 0: no surface seen).
+    pub point: [f32; 4],
+    /// The G-buffer's normal.
+    pub normal: [f32; 4],
+    /// `auto`'s tiers there: (Gauss rules, near field, clipped point), as [`Renderer::read_auto_tiers`].
+    pub tiers: [u32; 3],
+    /// The glossy methods' specular luminance towards the camera (cd/m², as [`Renderer::read_specular`]; 0 otherwise).
+    pub specular_cd_m2: f32,
+}
+
+impl Pixel {
+    /// The luminance leaving the surface towards the camera, L = ρE/π + the specular term (cd/m²):
+    /// what the luminance view shows in false colour (shaders/display.wgsl, mode 4, clamps alike).
+    pub fn luminance_cd_m2(&self) -> f32 {
+        self.point[3].max(0.0) * self.lux.max(0.0) / std::f32::consts::PI + self.specular_cd_m2.max(0.0)
     }
 }
 

@@ -526,6 +526,23 @@ pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
         _ => None,
     };
     let (symmetry, c_angles, gamma_angles, candela) = if let Some((kind, to_c, reading)) = resample {
+        // LM-63-02 §5.15/§5.16: type A and B vertical angles run −90…90 (or 0…90), horizontal ones
+        // −90…90, or 0…90 for a laterally symmetric luminaire (read so: I(−H) = I(H)). LM-63 gives no
+        // symmetry in V, so a table that stops short of ±90° leaves the directions beyond it dark.
+        let span = |a: &[f64]| (a[0], a[a.len() - 1]);
+        let ((v0, v1), (h0, h1)) = (span(&vert), span(&horiz));
+        if v0 > -90.0 + 1e-6 || v1 < 90.0 - 1e-6 {
+            warnings.push(format!(
+                "type {kind} vertical angles {v0}–{v1}° do not span −90…90°: the directions beyond them read as dark (LM-63 defines no symmetry in V)"
+            ));
+        }
+        let lateral = h0.abs() < 1e-9 && nh > 1;
+        if (!lateral && h0 > -90.0 + 1e-6) || h1 < 90.0 - 1e-6 {
+            warnings.push(format!(
+                "type {kind} horizontal angles {h0}–{h1}° do not span {}…90°: the directions beyond them read as dark",
+                if lateral { "0" } else { "−90" }
+            ));
+        }
         let (c, g, cd) = to_c(&horiz, &vert, &rows);
         warnings.push(format!(
             "type {kind} photometry ({nh} horizontal × {nv} vertical angles) resampled onto a type C grid of {} C planes × {} gamma angles{reading}",

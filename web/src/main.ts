@@ -393,19 +393,23 @@ let hoverSeq = 0;
 function hover(clientX: number, clientY: number): void {
   const p = devicePx({ clientX, clientY });
   const seq = ++hoverSeq;
-  const tiers = $<HTMLSelectElement>('view').value === 'tiers';
-  if (tiers || selectedLum >= 0) {
-    // the tiers view: how many luminaires each of auto's tiers took there; a selected luminaire: its
-    // share of the lux there (App.luminaireIlluminance, the CPU's answer at the pixel's surface point)
+  const view = $<HTMLSelectElement>('view').value;
+  const tiers = view === 'tiers';
+  const luminance = view === 'luminance';
+  if (tiers || luminance || selectedLum >= 0) {
+    // the tiers view: how many luminaires each of auto's tiers took there; the luminance view: the
+    // luminance it shows there (cd/m², ρE/π + the glossy methods' specular term) before the lux; a
+    // selected luminaire: its share of the lux there (App.luminaireIlluminance, the CPU's answer at
+    // the pixel's surface point)
     const lum = selectedLum;
     (app!.pixelInfo(p.x, p.y) as Promise<string | null>).then((j) => {
       if (seq !== hoverSeq || !app) return;
-      const v = j ? (JSON.parse(j) as { lux: number; point: number[]; normal: number[]; auto_tiers?: { gauss: number; near: number; clipped: number } }) : null;
+      const v = j ? (JSON.parse(j) as { lux: number; luminance_cd_m2: number; point: number[]; normal: number[]; auto_tiers?: { gauss: number; near: number; clipped: number } }) : null;
       if (!v) {
         $('lux').textContent = '';
         return;
       }
-      let text = formatLux(v.lux);
+      let text = luminance ? `${formatLuminance(v.luminance_cd_m2)} · ${formatLux(v.lux)}` : formatLux(v.lux);
       const t = v.auto_tiers;
       if (tiers && t) text += ` · Gauss rules ${t.gauss} · near field ${t.near} · clipped point ${t.clipped}`;
       if (lum >= 0 && lum < app.luminaireCount()) {

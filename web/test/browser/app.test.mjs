@@ -335,6 +335,19 @@ test('the luminance view: surface luminance (cd/m²) in false colour, its legend
   const scale = await page.evaluate(() => window.polylight.app().luminanceScale());
   assert.ok(scale > 0 && Number.isFinite(scale), `scale ${scale}`);
   assert.match(await page.locator('#legend-labels').textContent(), /^0 · .* cd\/m² · .* cd\/m² \(surface luminance\)$/);
+  // the hover reads the luminance the view shows (a matte method: ρE/π), then the lux
+  const dev = await page.evaluate(() => { const c = document.getElementById('viewport'); return [c.width >> 1, Math.round(c.height * 0.8)]; });
+  const pixel = async () => JSON.parse(await page.evaluate(([x, y]) => window.polylight.app().pixelInfo(x, y), dev));
+  const matte = await pixel();
+  assert.ok(matte.lux > 0 && matte.reflectance > 0, `pixel info ${JSON.stringify(matte)}`);
+  const diffuse = (v) => (v.reflectance * v.lux) / Math.PI;
+  assert.ok(Math.abs(matte.luminance_cd_m2 - diffuse(matte)) <= 1e-4 * diffuse(matte), `matte: ${JSON.stringify(matte)}`);
+  const css = await page.evaluate(([x, y]) => { const c = document.getElementById('viewport'); const r = c.getBoundingClientRect(); return [r.left + (x * r.width) / c.width, r.top + (y * r.height) / c.height]; }, dev);
+  await page.mouse.move(css[0], css[1]);
+  await page.waitForFunction(() => / cd\/m² · [\d.]+ lx$/.test(document.getElementById('lux').textContent));
+  const [cdText, lxText] = (await page.locator('#lux').textContent()).split(' · ');
+  assert.ok(Math.abs(parseFloat(cdText) - matte.luminance_cd_m2) <= 0.01 * matte.luminance_cd_m2 + 0.01, `hover ${cdText} against ${matte.luminance_cd_m2}`);
+  assert.ok(Math.abs(parseFloat(lxText) - matte.lux) <= 0.01 * matte.lux + 0.01, `hover ${lxText} against ${matte.lux}`);
   // with a glossy method the specular term enters: the picture changes where the floor reflects
   await page.evaluate(() => {
     const a = window.polylight.app();
@@ -344,6 +357,9 @@ test('the luminance view: surface luminance (cd/m²) in false colour, its legend
   await settle(page);
   const glossy = await canvasPixels(page);
   assert.ok(meanAbsDiff(lum, glossy) > 0.002, 'the glossy luminance view shows no reflection');
+  // and in the read-out: the glossy floor sends more than ρE/π towards the camera
+  const shiny = await pixel();
+  assert.ok(shiny.luminance_cd_m2 > 1.01 * diffuse(shiny), `glossy: ${JSON.stringify(shiny)}`);
   assert.deepEqual(errors, []);
   await context.close();
 });
