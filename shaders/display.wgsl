@@ -2,14 +2,17 @@
 //   shaded:      diffuse radiance L = ρE/π (cd/m², Lambertian BRDF ρ/π), × exposure, tone map
 //                1 − e^(−x), sRGB encoding (IEC 61966-2-1) unless the target format is *Srgb;
 //   illuminance: false colour of E / scale (the colour map of src/gpu/colormap.rs);
-//   luminance:   false colour of the shaded view's L (ρE/π + the glossy methods' specular term, cd/m²) / scale;
+//   luminance:   false colour of the shaded view's L (ρE/π + the glossy methods' specular term, cd/m²) / scale,
+//                and where a luminaire is seen in front of the surface its own luminance towards the
+//                camera (lum_seen, shaders/luminaire_luminance.wgsl), on the same scale;
 //   difference:  signed relative difference (E − E_ref) / max(E_ref, floor), black at 0,
 //                red for more light than the reference, blue for less, full colour at ±scale;
 //   tiers:       `auto`'s choice (auto_tiers, shaders/auto.wgsl): over a dim shaded picture, green ∝
 //                the luminaires a Gauss rule took, red ∝ the near field's (cubature-adaptive), blue ∝
 //                the clipped point's, each full at 4; plain grey where every luminaire was a point.
 // In the shaded view the luminaires' polygons in front of the visible surface are drawn white (a
-// marker, not their photometric luminance); the other views show the surfaces' values only.
+// marker, not their photometric luminance); the luminance view shows their photometric luminance; the
+// other views show the surfaces' values only.
 
 struct Display {
     size: vec4u,   // width, height, mode (0 shaded, 1 illuminance, 2 difference, 3 tiers, 4 luminance), 1 when the target is *Srgb
@@ -25,6 +28,7 @@ struct Display {
 @group(0) @binding(5) var<uniform> frame: Frame;
 @group(0) @binding(6) var<storage, read> spec_accum: array<f32>; // specular luminance (cd/m²), cubature+ltc / specular-reference; 0 otherwise
 @group(0) @binding(7) var<storage, read> auto_tiers: array<u32>; // auto's tier counts (tiers view); 0 for other methods
+@group(0) @binding(8) var<storage, read> lum_seen: array<f32>; // luminance view: the luminaire seen there, cd/m² (−1: none)
 
 // Whether the primary ray of pixel (x, y) (as in gbuffer.wgsl) meets a luminaire polygon before
 // distance t_max (inclusive, so a polygon flush with a surface is drawn).
@@ -139,7 +143,11 @@ fn fs_main(@builtin(position) pos: vec4f) -> @location(0) vec4f {
     } else if (disp.size.z == 1u) {
         c = falsecolour(e / max(disp.a.w, 1e-30));
     } else if (disp.size.z == 4u) {
-        let l = gp.w * e / 3.14159265358979 + max(spec_accum[idx] * disp.a.y, 0.0);
+        var l = gp.w * e / 3.14159265358979 + max(spec_accum[idx] * disp.a.y, 0.0);
+        let ls = lum_seen[idx];
+        if (ls >= 0.0) {
+            l = ls;
+        }
         c = falsecolour(l / max(disp.a.w, 1e-30));
     } else if (disp.size.z == 3u) {
         let t = auto_tiers[idx];

@@ -290,6 +290,44 @@ impl Luminaire {
         self.tilt_factor * self.photometry.intensity_local(self.to_local(world_dir))
     }
 
+    /// Where the ray o + t·d (d a unit direction) meets the luminous polygon: its smallest t > 0, or
+    /// None — parallel to the light plane (|d·nadir| < 1e-8), behind the origin, or outside the
+    /// polygon (convex and planar; a point on an edge is inside). The luminance view's test
+    /// (shaders/luminaire_luminance.wgsl, display.wgsl's marker) is the same, in f32.
+    pub fn ray_hit(&self, o: DVec3, d: DVec3) -> Option<f64> {
+        let den = d.dot(self.nadir);
+        if !(den.abs() >= 1e-8) {
+            return None;
+        }
+        let t = (self.position - o).dot(self.nadir) / den;
+        if !(t > 0.0 && t.is_finite()) {
+            return None;
+        }
+        let p = o + d * t;
+        let n = self.polygon.len();
+        let inside = (0..n).all(|i| {
+            let (a, b) = (self.polygon[i], self.polygon[(i + 1) % n]);
+            (b - a).cross(p - a).dot(self.nadir) >= 0.0
+        });
+        inside.then_some(t)
+    }
+
+    /// The luminance (cd/m², × `tilt_factor`, not the dimming) that the luminous polygon sends from
+    /// its point x towards `eye`: the model's radiance L(ω) = I(ω)/(A·|cos θ_out|), ω the unit
+    /// direction from x to the eye, θ_out its angle to the nadir (docs/conventions.md, "The luminous
+    /// polygon's luminance"); |cos θ_out| floored at 1e-6, so a polygon seen edge-on stays finite.
+    /// 0 for a zero-area polygon or the eye at x; never NaN, Inf or negative.
+    pub fn luminance_towards(&self, x: DVec3, eye: DVec3) -> f64 {
+        let w = eye - x;
+        let r = w.length();
+        if !(r > 0.0 && r.is_finite() && self.area_m2 > 0.0) {
+            return 0.0;
+        }
+        let w = w / r;
+        let cos_out = w.dot(self.nadir).abs().max(1e-6);
+        crate::shading::sanitize(self.intensity_towards(w) / (self.area_m2 * cos_out))
+    }
+
     /// Area-weighted centroid of the polygon.
     pub fn centroid(&self) -> DVec3 {
         crate::shading::geometry::polygon_centroid(&self.polygon)

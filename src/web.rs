@@ -787,8 +787,10 @@ impl App {
     /// towards the camera that the luminance view shows — ρE/π plus the glossy methods' specular term
     /// — and the G-buffer: the surface's diffuse reflectance ρ, its point and normal) — with `auto` and `auto+ltc`
     /// also `"auto_tiers": {"gauss", "near", "clipped"}`, how many luminaires each of its tiers took
-    /// there (the tiers view) —, or null where no surface is seen. The renderer stays usable while the
-    /// read is pending.
+    /// there (the tiers view) —, and where a luminaire is seen in front of the surface `"luminaire":
+    /// {"index", "luminance_cd_m2"}`, its own luminance towards the camera × its dimming
+    /// (`Luminaire::luminance_towards`, what the luminance view draws there) —, or null where no surface
+    /// is seen. The renderer stays usable while the read is pending.
     #[wasm_bindgen(js_name = pixelInfo)]
     pub fn pixel_info(&self, px: f64, py: f64) -> js_sys::Promise {
         let (w, h) = self.renderer.size();
@@ -798,6 +800,20 @@ impl App {
             Err(format!("pixel ({px}, {py}) outside the {w}x{h} frame"))
         };
         let auto = matches!(self.scene.method, Method::Auto { .. } | Method::AutoLtc { .. });
+        // the luminaire the pixel's ray meets first, on the CPU (Luminaire::ray_hit): (index, t, its
+        // luminance towards the camera × dimming); it is seen when nearer than the surface read back
+        let cam = self.scene.camera;
+        let mut lum: Option<(usize, f64, f64)> = None;
+        if px.is_finite() && py.is_finite() {
+            let d = cam.ray(px.floor(), py.floor(), w, h);
+            for (i, l) in self.scene.luminaires.iter().enumerate() {
+                if let Some(t) = l.luminaire.ray_hit(cam.position, d) {
+                    if lum.is_none_or(|(_, tb, _)| t < tb) {
+                        lum = Some((i, t, l.dimming * l.luminaire.luminance_towards(cam.position + d * t, cam.position)));
+                    }
+                }
+            }
+        }
         wasm_bindgen_futures::future_to_promise(async move {
             let px = read.map_err(|e| JsValue::from(JsError::new(&e)))?.finish_pixel().await.map_err(|e| JsValue::from(JsError::new(&e)))?;
             let (p, n, t) = (px.point, px.normal, px.tiers);
@@ -814,6 +830,11 @@ impl App {
             if auto {
                 // how many luminaires auto's tiers took there (the tiers view)
                 v["auto_tiers"] = json!({ "gauss": t[0], "near": t[1], "clipped": t[2] });
+            }
+            let surface = (DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64) - cam.position).length();
+            // (nearer than the surface as shaders/luminaire_luminance.wgsl decides it)
+            if let Some((i, _, l)) = lum.filter(|(_, t, _)| *t <= surface * (1.0 + 1e-5) + 1e-5) {
+                v["luminaire"] = json!({ "index": i, "luminance_cd_m2": l });
             }
             Ok(JsValue::from_str(&v.to_string()))
         })

@@ -7,10 +7,10 @@ use polylight::shading::Method;
 #[test]
 fn every_composed_module_parses_and_validates() {
     let modules = shaders::all_modules();
-    // gbuffer + display + one per method (all 10 methods have a twin), each illuminance pipeline in
+    // gbuffer + display + one per method (all 10 methods have a twin), each compute pipeline in
     // its four kinds (with and without the axis search, luminaires in a uniform or a storage array:
     // shaders::Kind)
-    assert_eq!(modules.len(), 2 + shaders::Kind::ALL.len() * (Method::all().len() + 3) /* cubature+ltc, specular-reference (issue 7), auto+ltc */, "{:?}", modules.iter().map(|m| &m.0).collect::<Vec<_>>());
+    assert_eq!(modules.len(), 2 + shaders::Kind::ALL.len() * (Method::all().len() + 4) /* cubature+ltc, specular-reference (issue 7), auto+ltc, the luminance view's luminaires */, "{:?}", modules.iter().map(|m| &m.0).collect::<Vec<_>>());
     for (name, src) in &modules {
         let module = naga::front::wgsl::parse_str(src).unwrap_or_else(|e| panic!("{name}: parse error:\n{}", e.emit_to_string(src)));
         // WebGPU: no optional capabilities beyond the core set.

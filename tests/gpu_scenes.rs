@@ -594,9 +594,11 @@ fn luminance_view_is_the_false_colour_of_the_surface_luminance() {
         }
         let scale = 50.0f32;
         let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: scale, diff_scale: 0.1, diff_floor_lux: 1.0 })).unwrap();
+        // (where a luminaire is seen, its own luminance: the next test)
+        let seen = pollster::block_on(r.read_luminaire_luminance()).unwrap();
         let (mut worst, mut n) = (0i32, 0);
         for i in 0..e.len() {
-            if gp[i][3] < 0.0 {
+            if gp[i][3] < 0.0 || seen[i] >= 0.0 {
                 continue;
             }
             let l = gp[i][3] * e[i].max(0.0) / std::f32::consts::PI + spec[i].max(0.0);
@@ -625,4 +627,81 @@ fn luminance_view_is_the_false_colour_of_the_surface_luminance() {
         }
         assert!(read > 15 && (m == Method::Cubature || glossy > 0), "{}: {read} pixels read, {glossy} with a reflection", m.name());
     }
+}
+
+/// The luminance view draws each luminaire seen in front of the surface in the false colour of its
+/// own luminance towards the camera, L = dimming · I(ω)/(A·|cos θ_out|) (docs/conventions.md, "The
+/// luminous polygon's luminance"): per pixel, the GPU's value (shaders/luminaire_luminance.wgsl)
+/// against the CPU's ray (`Camera::ray`, `Luminaire::ray_hit`, `Luminaire::luminance_towards`), and
+/// the colour drawn. A downlight with a 60° cut-off seen from 80° is dark; a pendant's back shows its
+/// upward light.
+#[test]
+fn luminance_view_shows_each_luminaires_own_luminance() {
+    let cut = Arc::new(photometry(vec![0.0], (0..=180).map(|g| g as f64).collect(), 0.6, 0.6, |_, g| {
+        if g <= 50.0 { 1000.0 } else if g >= 60.0 { 0.0 } else { 1000.0 * (60.0 - g) / 10.0 }
+    }));
+    let up = Arc::new(asymmetric(400.0, 0.5, 0.3));
+    let json = r#"{"room":{"size":[6,4,2.8]},"luminaires":[
+        {"photometry":"cut","position":[3,2,2.798]},
+        {"photometry":"up","position":[1.5,2,2.2],"dimming":0.7}],
+        "camera":{"position":[3,0.3,1.0],"target":[3,2,2.8]}}"#;
+    let mut s = scene(json, &[("cut", cut), ("up", up)]);
+    let mut r = renderer();
+    let (w, h) = (160u32, 120u32);
+    r.resize(w, h).unwrap();
+    r.set_scene(&s).unwrap();
+    r.set_method(Method::Cubature);
+    let scale = 5000.0f32;
+    let mut seen_lit = 0;
+    let mut seen_dark = 0;
+    for (k, eye) in [DVec3::new(3.0, 0.3, 1.0), DVec3::new(0.2, 2.0, 2.35)].into_iter().enumerate() {
+        s.camera.position = eye;
+        s.camera.target = DVec3::new(3.0, 2.0, 2.8);
+        r.set_camera(s.camera);
+        r.accumulate(1).unwrap();
+        let img = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: scale, diff_scale: 0.1, diff_floor_lux: 1.0 })).unwrap();
+        let ls = pollster::block_on(r.read_luminaire_luminance()).unwrap();
+        let (gp, _) = pollster::block_on(r.read_gbuffer()).unwrap();
+        let (mut both, mut mismatch, mut worst, mut worst_colour) = (0, 0, 0.0f64, 0i32);
+        for y in 0..h {
+            for x in 0..w {
+                let i = (y * w + x) as usize;
+                let d = s.camera.ray(x as f64, y as f64, w, h);
+                let t_surf = if gp[i][3] >= 0.0 { (d3(gp[i]) - eye).length() * (1.0 + 1e-5) + 1e-5 } else { f64::INFINITY };
+                let mut cpu: Option<f64> = None;
+                let mut t_best = t_surf;
+                for l in &s.luminaires {
+                    if let Some(t) = l.luminaire.ray_hit(eye, d) {
+                        if t <= t_best {
+                            t_best = t;
+                            cpu = Some(l.dimming * l.luminaire.luminance_towards(eye + d * t, eye));
+                        }
+                    }
+                }
+                let gpu = (ls[i] >= 0.0).then_some(ls[i] as f64);
+                match (cpu, gpu) {
+                    (Some(c), Some(g)) => {
+                        both += 1;
+                        worst = worst.max((g - c).abs() / c.max(1.0));
+                        if c > 100.0 {
+                            seen_lit += 1;
+                        } else if c == 0.0 {
+                            seen_dark += 1;
+                        }
+                        let want = polylight::gpu::colormap::falsecolour(g as f32 / scale);
+                        for ch in 0..3 {
+                            worst_colour = worst_colour.max((img[4 * i + ch] as i32 - (want[ch] * 255.0).round() as i32).abs());
+                        }
+                    }
+                    (None, None) => {}
+                    _ => mismatch += 1, // a pixel whose ray grazes a polygon's edge, in f32 against f64
+                }
+            }
+        }
+        eprintln!("camera {k}: {both} luminaire pixels, {mismatch} at edges that f32 and f64 decide apart; luminance worst relative difference {worst:.1e}, colour worst {worst_colour}/255");
+        assert!(both >= 20, "camera {k}: {both} luminaire pixels");
+        assert!(mismatch * 10 <= both, "camera {k}: {mismatch} mismatched pixels of {both}");
+        assert!(worst < 2e-3 && worst_colour <= 2, "camera {k}: {worst} {worst_colour}");
+    }
+    assert!(seen_lit > 0 && seen_dark > 0, "lit {seen_lit}, dark {seen_dark}: the cut-off is seen from both sides of it");
 }

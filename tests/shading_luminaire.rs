@@ -234,3 +234,36 @@ fn tilt_include_scales_every_method_by_the_factor_at_the_pose_tilt() {
         }
     }
 }
+
+/// The luminous polygon's luminance L(ω) = I(ω)/(A·|cos θ_out|) (docs/conventions.md): a Lambertian
+/// emitter I = I0·cos γ is equally bright from every direction it lights, I0/A; a downlight is dark
+/// beyond its cut-off and above its plane; edge-on, on the polygon and with a zero-area polygon the
+/// value stays finite and non-negative. `ray_hit` finds the polygon along a ray, or nothing beside it.
+#[test]
+fn luminance_towards_the_eye_and_the_ray_hit() {
+    let pos = DVec3::new(1.0, 2.0, 2.5);
+    let lum = lambert_lum(1000.0, 0.6, 0.3, pos);
+    let want = 1000.0 / (0.6 * 0.3);
+    let x = pos + DVec3::new(0.1, -0.05, 0.0);
+    for (k, eye) in [DVec3::new(1.0, 2.0, 0.0), DVec3::new(3.0, 0.5, 1.2), DVec3::new(-4.0, 2.0, 2.4), DVec3::new(1.2, 2.1, 2.49)].into_iter().enumerate() {
+        let l = lum.luminance_towards(x, eye);
+        assert!((l - want).abs() <= 2e-3 * want, "eye {k}: {l} against I0/A = {want}");
+    }
+    // above the plane (γ > 90°: I = 0) and edge-on (in the plane)
+    assert_eq!(lum.luminance_towards(x, DVec3::new(1.0, 2.0, 3.0)), 0.0);
+    let edge = lum.luminance_towards(x, DVec3::new(5.0, 2.0, 2.5));
+    assert!(edge.is_finite() && edge >= 0.0, "{edge}");
+    assert_eq!(lum.luminance_towards(x, x), 0.0);
+    // a 60° cut-off: lit at 40°, dark at 70°
+    let cut = Luminaire::new(Arc::new(profile(|g| if g < 60.0 { 800.0 } else { 0.0 }, 1.0, 0.4, 0.4)), pos, DVec3::NEG_Z, DVec3::X, None, 16).unwrap();
+    let at = |deg: f64| pos + DVec3::new(deg.to_radians().sin(), 0.0, -deg.to_radians().cos()) * 3.0;
+    assert!((cut.luminance_towards(pos, at(40.0)) - 800.0 / (0.16 * 40f64.to_radians().cos())).abs() < 1.0);
+    assert_eq!(cut.luminance_towards(pos, at(70.0)), 0.0);
+    // the ray: through the polygon from below, beside it, parallel to it, away from it
+    let eye = DVec3::new(1.0, 2.0, 0.5);
+    let t = lum.ray_hit(eye, (x - eye).normalize()).expect("the ray meets the polygon");
+    assert!((t - (x - eye).length()).abs() < 1e-9, "{t}");
+    assert_eq!(lum.ray_hit(eye, (pos + DVec3::new(0.5, 0.0, 0.0) - eye).normalize()), None);
+    assert_eq!(lum.ray_hit(DVec3::new(0.0, 2.0, 2.5), DVec3::X), None);
+    assert_eq!(lum.ray_hit(eye, DVec3::NEG_Z), None);
+}

@@ -137,7 +137,8 @@ fn run_inner(args: &[String]) -> Result<(), String> {
         }
         View::Luminance => {
             // L = ρE/π + the specular term (cd/m², the shaded view's luminance); the scale's top as the
-            // illuminance view's (scale_top)
+            // illuminance view's (scale_top), over the surfaces: a luminaire seen shows its own
+            // luminance on the same scale (shaders/luminaire_luminance.wgsl), mostly beyond its top
             let (gp, _) = pollster::block_on(r.read_gbuffer())?;
             let spec = pollster::block_on(r.read_specular())?;
             params.lux_scale = scale_top((0..e.len()).filter(|&i| gp[i][3] >= 0.0).map(|i| gp[i][3] * e[i].max(0.0) / std::f32::consts::PI + spec[i].max(0.0)));

@@ -176,6 +176,13 @@ pub struct Renderer {
     /// bits 0–9, by the near field in 10–19, by the clipped point in 20–29), cleared with each frame's
     /// accumulator; the tiers view shows them ([`Renderer::read_auto_tiers`]).
     auto_tiers: wgpu::Buffer,
+    /// The luminance view's luminaires per pixel (shaders/luminaire_luminance.wgsl: the cd/m² of the
+    /// luminous polygon seen in front of the surface, −1 where none), computed by each draw in that
+    /// view, on its layout (illum's 0–6 and 12, the output 9), one pipeline per [`shaders::Kind`].
+    lum_seen: wgpu::Buffer,
+    lum_seen_bgl: wgpu::BindGroupLayout,
+    lum_seen_layout: wgpu::PipelineLayout,
+    lum_seen_pipelines: std::cell::RefCell<HashMap<String, wgpu::ComputePipeline>>,
     /// The LTC table (`LtcTable::gpu_words`) and the `cubature+ltc` layout (illum's 0–6 + 7–9).
     ltc_buf: wgpu::Buffer,
     /// False until an LTC table was given ([`Renderer::with_ltc`]).
@@ -288,6 +295,10 @@ impl Renderer {
         // allows 8 storage buffers a stage)
         let mut auto_ltc_entries = illum_entries.to_vec();
         auto_ltc_entries.extend([storage_entry(7, cs, false), storage_entry(9, cs, false), storage_entry(10, cs, true), storage_entry(11, cs, true)]);
+        let mut lum_seen_entries = illum_entries.to_vec();
+        lum_seen_entries.push(storage_entry(9, cs, false));
+        let lum_seen_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("luminaire luminance"), entries: &lum_seen_entries });
+        let lum_seen_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("luminaire luminance"), bind_group_layouts: &[Some(&lum_seen_bgl)], immediate_size: 0 });
         let auto_ltc_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor { label: Some("auto+ltc"), entries: &auto_ltc_entries });
         let auto_ltc_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("auto+ltc"), bind_group_layouts: &[Some(&auto_ltc_bgl)], immediate_size: 0 });
         let auto_work = Self::make_auto_work(&device, 1);
@@ -315,7 +326,7 @@ impl Renderer {
         let fs = wgpu::ShaderStages::FRAGMENT;
         let disp_bgl = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("display"),
-            entries: &[uniform_entry(0, fs), storage_entry(1, fs, true), storage_entry(2, fs, true), storage_entry(3, fs, true), storage_entry(4, fs, true), uniform_entry(5, fs), storage_entry(6, fs, true), storage_entry(7, fs, true)],
+            entries: &[uniform_entry(0, fs), storage_entry(1, fs, true), storage_entry(2, fs, true), storage_entry(3, fs, true), storage_entry(4, fs, true), uniform_entry(5, fs), storage_entry(6, fs, true), storage_entry(7, fs, true), storage_entry(8, fs, true)],
         });
         let disp_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("display"), bind_group_layouts: &[Some(&disp_bgl)], immediate_size: 0 });
         let disp_module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("display.wgsl"), source: wgpu::ShaderSource::Wgsl(shaders::display().into()) });
@@ -346,6 +357,7 @@ impl Renderer {
         let (gpos, gnrm, accum, ref_accum) = Self::make_pixel_buffers(&device, 1, 1);
         let spec_accum = Self::make_spec_buffer(&device, 1, 1);
         let auto_tiers = Self::make_tier_buffer(&device, 1, 1);
+        let lum_seen = Self::make_lum_seen_buffer(&device, 1, 1);
         let ltc_words = ltc.map(|t| t.gpu_words()).unwrap_or_else(|| vec![0.0; 4]);
         let ltc_buf = mk("ltc table", (ltc_words.len() * 4) as u64, st);
         queue.write_buffer(&ltc_buf, 0, bytemuck::cast_slice(&ltc_words));
@@ -374,6 +386,10 @@ impl Renderer {
             ref_accum,
             spec_accum,
             auto_tiers,
+            lum_seen,
+            lum_seen_bgl,
+            lum_seen_layout,
+            lum_seen_pipelines: std::cell::RefCell::new(HashMap::new()),
             ltc_buf,
             ltc_loaded,
             gloss_bgl,
@@ -429,6 +445,11 @@ impl Renderer {
     fn make_spec_buffer(device: &wgpu::Device, w: u32, h: u32) -> wgpu::Buffer {
         let st = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
         device.create_buffer(&wgpu::BufferDescriptor { label: Some("spec_accum"), size: (w as u64) * (h as u64) * 4, usage: st, mapped_at_creation: false })
+    }
+
+    fn make_lum_seen_buffer(device: &wgpu::Device, w: u32, h: u32) -> wgpu::Buffer {
+        let st = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
+        device.create_buffer(&wgpu::BufferDescriptor { label: Some("luminaire luminance"), size: (w as u64) * (h as u64) * 4, usage: st, mapped_at_creation: false })
     }
 
     fn make_tier_buffer(device: &wgpu::Device, w: u32, h: u32) -> wgpu::Buffer {
@@ -728,6 +749,7 @@ impl Renderer {
         (self.gpos, self.gnrm, self.accum, self.ref_accum) = (a, b, c, d);
         self.spec_accum = Self::make_spec_buffer(&self.device, w, h);
         self.auto_tiers = Self::make_tier_buffer(&self.device, w, h);
+        self.lum_seen = Self::make_lum_seen_buffer(&self.device, w, h);
         (self.width, self.height) = (w, h);
         self.gbuf_dirty = true;
         self.reset();
@@ -1185,9 +1207,13 @@ impl Renderer {
                 wgpu::BindGroupEntry { binding: 5, resource: self.frame_buf.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 6, resource: self.spec_accum.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 7, resource: self.auto_tiers.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 8, resource: self.lum_seen.as_entire_binding() },
             ],
         });
         let mut enc = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("display") });
+        if p.view == View::Luminance {
+            self.encode_lum_seen(&mut enc);
+        }
         {
             let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("display"),
@@ -1207,6 +1233,37 @@ impl Renderer {
             pass.draw(0..3, 0..1);
         }
         self.queue.submit([enc.finish()]);
+    }
+
+    /// The luminance view's luminaires (shaders/luminaire_luminance.wgsl) into `lum_seen`, with the
+    /// camera of the frame uniform that [`Renderer::draw_split`] wrote; its pipeline made on first use.
+    fn encode_lum_seen(&self, enc: &mut wgpu::CommandEncoder) {
+        let kind = self.kind();
+        let key = format!("{kind:?}");
+        let mut pipelines = self.lum_seen_pipelines.borrow_mut();
+        let pipeline = pipelines.entry(key).or_insert_with(|| {
+            let module = self.device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("luminaire_luminance.wgsl"),
+                source: wgpu::ShaderSource::Wgsl(shaders::luminaire_luminance(kind).into()),
+            });
+            self.compute_pipeline("luminaire luminance", &self.lum_seen_layout, &module, "lum_seen_main")
+        });
+        let mut entries = self.illum_entries(&self.accum);
+        entries.push(wgpu::BindGroupEntry { binding: 9, resource: self.lum_seen.as_entire_binding() });
+        let bg = self.device.create_bind_group(&wgpu::BindGroupDescriptor { label: Some("luminaire luminance"), layout: &self.lum_seen_bgl, entries: &entries });
+        let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("luminaire luminance"), timestamp_writes: None });
+        pass.set_pipeline(pipeline);
+        pass.set_bind_group(0, &bg, &[]);
+        pass.dispatch_workgroups(self.width.div_ceil(8), self.height.div_ceil(8), 1);
+    }
+
+    /// The luminance view's luminaires of the last draw in that view: per pixel (rows from the top)
+    /// the cd/m² the luminous polygon seen in front of the surface sends towards the camera, or −1
+    /// where none is seen (shaders/luminaire_luminance.wgsl; CPU: `Luminaire::luminance_towards`).
+    pub async fn read_luminaire_luminance(&self) -> Result<Vec<f32>, String> {
+        let n = (self.width as u64) * (self.height as u64);
+        let bytes = self.read_buffer(&self.lum_seen, n * 4).await?;
+        Ok(bytemuck::cast_slice::<u8, f32>(&bytes).to_vec())
     }
 
     async fn read_buffer(&self, src: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, String> {

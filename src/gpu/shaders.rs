@@ -67,6 +67,8 @@ pub const CUBATURE_ADAPTIVE: &str = include_str!("../../shaders/cubature_adaptiv
 pub const AUTO: &str = include_str!("../../shaders/auto.wgsl");
 /// `auto+ltc`'s specular pass (issues 6 and 7), after the cubature+ltc composition and auto's maths.
 pub const AUTO_LTC: &str = include_str!("../../shaders/auto_ltc.wgsl");
+/// The luminance view's luminaires (luminaire_luminance.wgsl), after the common part.
+pub const LUMINAIRE_LUMINANCE: &str = include_str!("../../shaders/luminaire_luminance.wgsl");
 
 
 /// The method's WGSL file name and source (same name as its CPU file in `src/shading/`), and the
@@ -198,6 +200,12 @@ pub fn gbuffer() -> String {
     format!("{TYPES}\n{GBUFFER}")
 }
 
+/// The composed module of the luminance view's luminaires (entry point `lum_seen_main`; bindings 0–6
+/// and 12 as every illuminance pipeline's, the output at 9).
+pub fn luminaire_luminance(kind: Kind) -> String {
+    format!("{TYPES}\n{}\n{LUMINAIRE_LUMINANCE}", common(false, kind))
+}
+
 /// The composed display module (entry points `vs_main`, `fs_main`).
 pub fn display() -> String {
     format!("{TYPES}\n{DISPLAY}")
@@ -212,6 +220,7 @@ pub fn all_modules() -> Vec<(String, String)> {
         v.push((format!("cubature+ltc (cubature_ltc.wgsl{tag})"), compose_gloss(kind)));
         v.push((format!("specular-reference (specular_reference.wgsl{tag})"), compose_spec_reference(kind)));
         v.push((format!("auto+ltc (auto_ltc.wgsl{tag})"), compose_auto_ltc(kind)));
+        v.push((format!("luminaire luminance (luminaire_luminance.wgsl{tag})"), luminaire_luminance(kind)));
         for m in Method::all() {
             if let Ok(s) = compose(m, kind) {
                 v.push((format!("{} ({}{tag})", m.name(), method_source(m).map(|x| x.0).unwrap_or("")), s));

@@ -404,12 +404,15 @@ function hover(clientX: number, clientY: number): void {
     const lum = selectedLum;
     (app!.pixelInfo(p.x, p.y) as Promise<string | null>).then((j) => {
       if (seq !== hoverSeq || !app) return;
-      const v = j ? (JSON.parse(j) as { lux: number; luminance_cd_m2: number; point: number[]; normal: number[]; auto_tiers?: { gauss: number; near: number; clipped: number } }) : null;
+      const v = j ? (JSON.parse(j) as { lux: number; luminance_cd_m2: number; point: number[]; normal: number[]; auto_tiers?: { gauss: number; near: number; clipped: number }; luminaire?: { index: number; luminance_cd_m2: number } }) : null;
       if (!v) {
         $('lux').textContent = '';
         return;
       }
-      let text = luminance ? `${formatLuminance(v.luminance_cd_m2)} · ${formatLux(v.lux)}` : formatLux(v.lux);
+      // in the luminance view a luminaire seen there reads out its own luminance towards the camera
+      let text = luminance
+        ? (v.luminaire ? `luminaire #${v.luminaire.index}: ${formatLuminance(v.luminaire.luminance_cd_m2)}` : `${formatLuminance(v.luminance_cd_m2)} · ${formatLux(v.lux)}`)
+        : formatLux(v.lux);
       const t = v.auto_tiers;
       if (tiers && t) text += ` · Gauss rules ${t.gauss} · near field ${t.near} · clipped point ${t.clipped}`;
       if (lum >= 0 && lum < app.luminaireCount()) {

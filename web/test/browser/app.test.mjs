@@ -348,6 +348,25 @@ test('the luminance view: surface luminance (cd/m²) in false colour, its legend
   const [cdText, lxText] = (await page.locator('#lux').textContent()).split(' · ');
   assert.ok(Math.abs(parseFloat(cdText) - matte.luminance_cd_m2) <= 0.01 * matte.luminance_cd_m2 + 0.01, `hover ${cdText} against ${matte.luminance_cd_m2}`);
   assert.ok(Math.abs(parseFloat(lxText) - matte.lux) <= 0.01 * matte.lux + 0.01, `hover ${lxText} against ${matte.lux}`);
+  assert.equal(matte.luminaire, undefined, 'the floor pixel sees no luminaire');
+  // a luminaire seen: its own luminance towards the camera, I/(A·|cos θ|) × dimming — far above the
+  // surfaces' — in the read-out and the hover
+  const lumPx = await page.evaluate(() => {
+    const a = window.polylight.app();
+    const c = document.getElementById('viewport');
+    for (const l of JSON.parse(a.sceneJson()).luminaires) {
+      const q = a.project(l.position[0], l.position[1], l.position[2]);
+      if (q && q[0] >= 0 && q[1] >= 0 && q[0] < c.width && q[1] < c.height) return [Math.floor(q[0]), Math.floor(q[1])];
+    }
+    return null;
+  });
+  assert.ok(lumPx, 'no luminaire in view');
+  const atLum = JSON.parse(await page.evaluate(([x, y]) => window.polylight.app().pixelInfo(x, y), lumPx));
+  assert.ok(atLum.luminaire && Number.isInteger(atLum.luminaire.index), `pixel info at a luminaire ${JSON.stringify(atLum)}`);
+  assert.ok(atLum.luminaire.luminance_cd_m2 > scale, `a luminaire's luminance ${atLum.luminaire.luminance_cd_m2} below the surfaces' scale ${scale}`);
+  const lumCss = await page.evaluate(([x, y]) => { const c = document.getElementById('viewport'); const r = c.getBoundingClientRect(); return [r.left + ((x + 0.5) * r.width) / c.width, r.top + ((y + 0.5) * r.height) / c.height]; }, lumPx);
+  await page.mouse.move(lumCss[0], lumCss[1]);
+  await page.waitForFunction(() => /^luminaire #\d+: [\d.]+ cd\/m²$/.test(document.getElementById('lux').textContent));
   // with a glossy method the specular term enters: the picture changes where the floor reflects
   await page.evaluate(() => {
     const a = window.polylight.app();
