@@ -63,6 +63,35 @@ fn info_json_has_every_field_for_every_data_file() {
         } else {
             assert!(v["tilt"].is_null(), "{name}");
         }
+        // the luminous area's luminance I(C, γ)/(A·cos γ), recomputed from the file's intensities and
+        // its luminous area (docs/conventions.md, "The luminous polygon's luminance"); null without one
+        let p = polylight::photometry::Photometry::load(&f).unwrap();
+        let o = &p.opening;
+        let (ex, ey) = (o.extent_c0_m(), o.extent_c90_m());
+        let t = &v["luminance_cd_m2"];
+        use polylight::photometry::OpeningShape::*;
+        if o.shape == Point || ex < 1e-6 || ey < 1e-6 {
+            assert!(t.is_null(), "{name}: {t}");
+            continue;
+        }
+        let round = matches!(o.shape, Circle | Ellipse | VerticalCylinder | VerticalEllipticalCylinder | Sphere | Ellipsoid);
+        let area = if round { std::f64::consts::PI / 4.0 * ex * ey } else { ex * ey };
+        let (gs, cs) = (t["gamma_deg"].as_array().unwrap(), t["c_deg"].as_array().unwrap());
+        assert_eq!((gs.len(), cs.len()), (5, 8), "{name}");
+        let mut max = 0.0f64;
+        for (ci, c) in cs.iter().enumerate() {
+            for (gi, g) in gs.iter().enumerate() {
+                let (c, g) = (c.as_f64().unwrap(), g.as_f64().unwrap());
+                let want = p.intensity(c, g) / (area * g.to_radians().cos());
+                let got = t["values"][ci][gi].as_f64().unwrap();
+                assert!((got - want).abs() <= 1e-6 * want.max(1.0), "{name}: L(C{c}, γ{g}) = {got}, I/(A cos γ) = {want}");
+                if g >= 65.0 {
+                    max = max.max(want);
+                }
+            }
+        }
+        let got = t["max_from_65_deg"].as_f64().unwrap();
+        assert!((got - max).abs() <= 1e-6 * max.max(1.0), "{name}: largest from 65° {got} against {max}");
     }
 }
 
@@ -77,6 +106,7 @@ fn info_text_is_readable() {
     }
     assert!(s.contains("American Electric Lighting"), "{s}");
     assert!(!s.contains("lamp tilt"), "{s}");
+    assert!(s.contains("luminance       cd/m2 at gamma 45/55/65/75/85 deg: C0 "), "{s}");
     let f = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/synthetic_tilt_include.ies");
     let s = String::from_utf8(bin().arg("info").arg(&f).output().unwrap().stdout).unwrap();
     assert!(s.contains("lamp tilt       geometry 1: 0° 1, 15° 0.95, 30° 0.94"), "{s}");

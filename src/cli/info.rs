@@ -1,7 +1,48 @@
 //! `polylight info FILE [--json] [--polar OUT.png]`: what a photometric file says, checked.
-use crate::photometry::Photometry;
+use crate::luminaire::Luminaire;
+use crate::photometry::{OpeningShape, Photometry};
 use serde_json::{Value, json};
 use std::path::Path;
+use std::sync::Arc;
+
+/// The elevations (γ from the nadir, degrees) and C planes of [`luminance_table`].
+pub const LUMINANCE_GAMMAS: [f64; 5] = [45.0, 55.0, 65.0, 75.0, 85.0];
+pub const LUMINANCE_CS: [f64; 8] = [0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0];
+
+/// The luminous area's luminance towards (C, γ) (docs/conventions.md, "The luminous polygon's
+/// luminance"): L = I(C, γ)/(A·cos γ), A the area of the polygon a luminaire of this file gets
+/// (`Luminaire::new`, the file's luminous area), for γ in [`LUMINANCE_GAMMAS`] (rows per C plane of
+/// [`LUMINANCE_CS`]) — the table of a datasheet, whose values at γ ≥ 65° are what EN 12464-1's
+/// luminance limits for work with display screens compare — with the largest at γ ≥ 65° and its C
+/// plane. None when the file gives no luminous area (a point or a line: the luminaire then gets a
+/// stand-in polygon whose luminance would mean nothing).
+pub fn luminance_table(p: &Photometry) -> Option<(Vec<Vec<f64>>, f64, f64)> {
+    let o = &p.opening;
+    let usable = |e: f64| e.is_finite() && e >= crate::luminaire::MIN_POLYGON_M;
+    if o.shape == OpeningShape::Point || !(usable(o.extent_c0_m()) && usable(o.extent_c90_m())) {
+        return None;
+    }
+    let lum = Luminaire::new(Arc::new(p.clone()), glam::DVec3::ZERO, glam::DVec3::NEG_Z, glam::DVec3::X, None, 0).ok()?;
+    let x = lum.centroid();
+    let mut max = (0.0f64, 0.0f64);
+    let rows: Vec<Vec<f64>> = LUMINANCE_CS
+        .iter()
+        .map(|&c| {
+            LUMINANCE_GAMMAS
+                .iter()
+                .map(|&g| {
+                    // (this pose's frame is the photometric frame: x = C0, y = C90, z = −nadir = up)
+                    let l = lum.luminance_towards(x, x + crate::photometry::cgamma_to_direction(c, g));
+                    if g >= 65.0 && l > max.0 {
+                        max = (l, c);
+                    }
+                    l
+                })
+                .collect()
+        })
+        .collect();
+    Some((rows, max.0, max.1))
+}
 
 /// The JSON object `info --json` prints (issue 2 names its fields; keep them stable).
 pub fn info_json(p: &Photometry) -> Value {
@@ -37,6 +78,11 @@ pub fn info_json(p: &Photometry) -> Value {
         "metadata": p.metadata.iter().map(|(k, v)| json!([k, v])).collect::<Vec<_>>(),
         // IES TILT=INCLUDE's lamp-tilt table (docs/conventions.md "Lamp tilt"); null for every other file
         "tilt": p.tilt.as_ref().map(|t| json!({ "geometry": t.geometry, "angles_deg": t.angles_deg, "factors": t.factors })),
+        // the luminous area's luminance I/(A·cos γ) (luminance_table); null without a luminous area
+        "luminance_cd_m2": luminance_table(p).map(|(rows, max, c)| json!({
+            "gamma_deg": LUMINANCE_GAMMAS, "c_deg": LUMINANCE_CS, "values": rows,
+            "max_from_65_deg": max, "max_from_65_deg_c_deg": c,
+        })),
         "warnings": p.warnings,
     })
 }
@@ -68,6 +114,11 @@ fn text(p: &Photometry, file: &str) -> String {
     if let Some(t) = &p.tilt {
         let pairs: Vec<String> = t.angles_deg.iter().zip(&t.factors).map(|(a, f)| format!("{a}° {f}")).collect();
         s += &format!("lamp tilt       geometry {}: {}\n", t.geometry, pairs.join(", "));
+    }
+    if let Some((rows, max, c)) = luminance_table(p) {
+        let row = |k: usize| rows[k].iter().map(|v| format!("{v:.0}")).collect::<Vec<_>>().join(" ");
+        let gs = LUMINANCE_GAMMAS.map(|g| format!("{g:.0}")).join("/");
+        s += &format!("luminance       cd/m2 at gamma {gs} deg: C0 {}, C90 {}; largest from 65 deg {max:.0} (C{c:.0})\n", row(0), row(2));
     }
     for w in &p.warnings {
         s += &format!("warning         {w}\n");

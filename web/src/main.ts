@@ -15,6 +15,7 @@ interface Info {
   lor_percent?: number | null; field_angle_deg?: number; downward_fraction?: number;
   lamps?: { count: number; flux_lm: number; wattage_w: number }[];
   luminous_area?: { shape?: string; width_m?: number; length_m?: number; height_m?: number } | null;
+  luminance_cd_m2?: { max_from_65_deg: number; max_from_65_deg_c_deg: number } | null;
   warnings?: string[];
 }
 interface LibItem { name: string; bytes: Uint8Array; info: Info; builtin: boolean }
@@ -157,6 +158,8 @@ function infoLines(i: Info): string[] {
     `flux ${fmt(i.flux_lm, 0)} lm from the intensities${i.stated_flux_lm ? ` (file: ${fmt(i.stated_flux_lm, 0)} lm)` : ''}${typeof i.lor_percent === 'number' ? ` · LOR ${fmt(i.lor_percent, 1)} %` : ''}${typeof i.downward_fraction === 'number' ? ` · ${fmt(i.downward_fraction * 100, 0)} % down` : ''}`,
     `max ${fmt(i.max_cd, 0)} cd · beam ${fmt(i.beam_angle_deg, 1)}° · field ${fmt(i.field_angle_deg, 1)}°`,
     `luminous area ${area}`,
+    // the luminous area's luminance I/(A·cos γ) (src/cli/info.rs luminance_table): EN 12464-1's limits for screen work compare it from γ 65°
+    ...(i.luminance_cd_m2 ? [`largest luminance from γ 65°: ${fmt(i.luminance_cd_m2.max_from_65_deg, 0)} cd/m² (C${fmt(i.luminance_cd_m2.max_from_65_deg_c_deg, 0)})`] : []),
     ...(i.warnings ?? []).map((w) => `⚠ ${w}`),
   ];
 }

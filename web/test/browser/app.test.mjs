@@ -272,7 +272,7 @@ test('a file that loads with a warning shows it with its library item, not as an
   assert.match(warn, /^⚠ the flux integrated from the intensities \(\d+\.\d lm\) exceeds the lamp flux the file states \(100\.0 lm\)/);
   assert.equal(await page.locator('[role=alert]').isHidden(), true, 'a warning is not an error');
   const title = await item.getAttribute('title');
-  for (const part of [/^click to select/, /^IES .*LM-63.* · symmetry quadrant/, /flux \d+ lm from the intensities \(file: 100 lm\)/, /beam \d+\.\d° · field \d+\.\d°/, /luminous area /, /⚠ the flux integrated/]) {
+  for (const part of [/^click to select/, /^IES .*LM-63.* · symmetry quadrant/, /flux \d+ lm from the intensities \(file: 100 lm\)/, /beam \d+\.\d° · field \d+\.\d°/, /luminous area /, /^largest luminance from γ 65°: \d+ cd\/m² \(C\d+\)$/, /⚠ the flux integrated/]) {
     assert.match(title, new RegExp(part.source, 'm'), `tooltip ${JSON.stringify(title)}`);
   }
   // a file without warnings has no warning line
