@@ -30,40 +30,19 @@ struct Display {
 @group(0) @binding(7) var<storage, read> auto_tiers: array<u32>; // auto's tier counts (tiers view); 0 for other methods
 @group(0) @binding(8) var<storage, read> lum_seen: array<f32>; // luminance view: the luminaire seen there, cd/m² (−1: none)
 
-// Whether the primary ray of pixel (x, y) (as in gbuffer.wgsl) meets a luminaire polygon before
-// distance t_max (inclusive, so a polygon flush with a surface is drawn).
+// Whether the primary ray of pixel (x, y) (camera_ray.wgsl) meets a luminaire polygon before
+// distance t_max (inclusive, so a polygon flush with a surface is drawn; luminaire_hit.wgsl).
 fn sees_luminaire(x: u32, y: u32, t_max: f32) -> bool {
     let w = frame.size.x;
     let h = frame.size.y;
     if (w != disp.size.x || h != disp.size.y) {
         return false;
     }
-    let sx = (2.0 * (f32(x) + 0.5) / f32(w) - 1.0) * frame.cam_pos.w;
-    let sy = (1.0 - 2.0 * (f32(y) + 0.5) / f32(h)) * frame.cam_right.w;
     let o = frame.cam_pos.xyz;
-    let d = normalize(frame.cam_fwd.xyz + frame.cam_right.xyz * sx + frame.cam_up.xyz * sy);
+    let d = camera_ray(x, y);
     for (var li = 0u; li < frame.size.z; li = li + 1u) {
-        let nadir = lums[li].nadir.xyz;
-        let den = dot(d, nadir);
-        if (abs(den) < 1e-8) {
-            continue;
-        }
-        let t = dot(lums[li].pos.xyz - o, nadir) / den;
-        if (!(t > 0.0) || t > t_max * (1.0 + 1e-5) + 1e-5) {
-            continue;
-        }
-        let p = o + d * t;
-        let m = lums[li].info.w;
-        var inside = true;
-        for (var i = 0u; i < m; i = i + 1u) {
-            let a = lums[li].verts[i].xyz;
-            let b = lums[li].verts[select(i + 1u, 0u, i + 1u == m)].xyz;
-            if (dot(cross(b - a, p - a), nadir) < 0.0) {
-                inside = false;
-                break;
-            }
-        }
-        if (inside) {
+        let t = luminaire_hit(li, o, d);
+        if (t > 0.0 && t <= t_max * (1.0 + 1e-5) + 1e-5) {
             return true;
         }
     }

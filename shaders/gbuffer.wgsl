@@ -23,10 +23,8 @@ fn gbuffer_main(@builtin(global_invocation_id) gid: vec3u) {
         return;
     }
     let idx = gid.y * w + gid.x;
-    let sx = (2.0 * (f32(gid.x) + 0.5) / f32(w) - 1.0) * frame.cam_pos.w;
-    let sy = (1.0 - 2.0 * (f32(gid.y) + 0.5) / f32(h)) * frame.cam_right.w;
     let o = frame.cam_pos.xyz;
-    let d = normalize(frame.cam_fwd.xyz + frame.cam_right.xyz * sx + frame.cam_up.xyz * sy);
+    let d = camera_ray(gid.x, gid.y);
     var best = 3.0e38;
     var hit = -1;
     // (bounded by the buffer, not frame.params.x alone: common.wgsl, lum_count)

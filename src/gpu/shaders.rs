@@ -69,6 +69,10 @@ pub const AUTO: &str = include_str!("../../shaders/auto.wgsl");
 pub const AUTO_LTC: &str = include_str!("../../shaders/auto_ltc.wgsl");
 /// The luminance view's luminaires (luminaire_luminance.wgsl), after the common part.
 pub const LUMINAIRE_LUMINANCE: &str = include_str!("../../shaders/luminaire_luminance.wgsl");
+/// The primary ray of a pixel (gbuffer, display, luminaire luminance).
+pub const CAMERA_RAY: &str = include_str!("../../shaders/camera_ray.wgsl");
+/// A ray against a luminaire's polygon (display, luminaire luminance), after a `lums` declaration.
+pub const LUMINAIRE_HIT: &str = include_str!("../../shaders/luminaire_hit.wgsl");
 
 
 /// The method's WGSL file name and source (same name as its CPU file in `src/shading/`), and the
@@ -197,18 +201,18 @@ pub fn compose(m: Method, kind: Kind) -> Result<String, String> {
 
 /// The composed G-buffer module (entry point `gbuffer_main`).
 pub fn gbuffer() -> String {
-    format!("{TYPES}\n{GBUFFER}")
+    format!("{TYPES}\n{GBUFFER}\n{CAMERA_RAY}")
 }
 
 /// The composed module of the luminance view's luminaires (entry point `lum_seen_main`; bindings 0–6
 /// and 12 as every illuminance pipeline's, the output at 9).
 pub fn luminaire_luminance(kind: Kind) -> String {
-    format!("{TYPES}\n{}\n{LUMINAIRE_LUMINANCE}", common(false, kind))
+    format!("{TYPES}\n{}\n{CAMERA_RAY}\n{LUMINAIRE_HIT}\n{LUMINAIRE_LUMINANCE}", common(false, kind))
 }
 
 /// The composed display module (entry points `vs_main`, `fs_main`).
 pub fn display() -> String {
-    format!("{TYPES}\n{DISPLAY}")
+    format!("{TYPES}\n{DISPLAY}\n{CAMERA_RAY}\n{LUMINAIRE_HIT}")
 }
 
 /// Every composed module: (name, WGSL), for validation in tests; the illuminance pipelines in every
