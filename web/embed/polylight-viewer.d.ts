@@ -10,6 +10,8 @@ export interface PhotometryInfo {
   beam_angle_deg: number;
   max_cd: number;
   format: string;
+  /** The luminous area's luminance I/(A·cos γ), cd/m²: `values[c][g]` for `c_deg` × `gamma_deg`, the largest from γ 65° (EN 12464-1's screen-work limits); null without a luminous area. */
+  luminance_cd_m2: { gamma_deg: number[]; c_deg: number[]; values: number[][]; max_from_65_deg: number; max_from_65_deg_c_deg: number } | null;
 }
 
 /** `load`: the luminaire is shown (after its first frame). */

@@ -120,10 +120,12 @@ test('example page: both viewers lit, load events, no console errors, no CSP vio
   console.log('example page luma under luminaires / in corners:', lit.map((l) => `${l.under.toFixed(0)} / ${l.corner.toFixed(0)} (${l.luminaires} luminaires)`).join(', '));
   const loads = await page.evaluate(() => window.__loads);
   assert.deepEqual([...loads].sort(), ['viewer-linea', 'viewer-orbis']);
-  const info = await page.evaluate(() => [...document.querySelectorAll('polylight-viewer')].map((v) => ({ m: v.resolvedMethod, flux: v.info?.flux_lm })));
+  const info = await page.evaluate(() => [...document.querySelectorAll('polylight-viewer')].map((v) => ({ m: v.resolvedMethod, flux: v.info?.flux_lm, l65: v.info?.luminance_cd_m2?.max_from_65_deg })));
   for (const i of info) {
     assert.ok(i.m === 'auto' || i.m === 'cubature', `method ${i.m}`);
     assert.ok(i.flux > 1000, 'photometry info missing');
+    // the luminous area's luminance from γ 65° (polylight info's table), for a datasheet's glare line
+    assert.ok(Number.isFinite(i.l65) && i.l65 >= 0, `luminance from 65°: ${i.l65}`);
   }
   // the page's styles are the same with the viewers, and the page's broad rules do not reach inside
   assert.deepEqual(await probeStyles(page), before);
