@@ -158,6 +158,13 @@ fn check(bytes: &[u8]) -> Result<bool, String> {
                 return Err(format!("I({c}, {g}) = {i}"));
             }
         }
+        // what `info` says of it, the luminous area's luminance table included
+        let l = catch_unwind(AssertUnwindSafe(|| polylight::cli::info::luminance_table(p))).map_err(|_| "info's luminance table panicked".to_string())?;
+        if let Some((rows, max, _)) = l {
+            if !rows.iter().flatten().chain([&max]).all(|v| v.is_finite() && *v >= 0.0) {
+                return Err(format!("luminance table {rows:?}, largest {max}"));
+            }
+        }
     }
     if let Err(e) = &a {
         if e.to_string().is_empty() {

@@ -218,6 +218,12 @@ fn check_loaded(p: &Photometry, rng: &mut Rng) -> Result<(), String> {
             return Err(format!("intensity({c}, {g}) = {v}"));
         }
     }
+    // what `info` says of it, the luminous area's luminance table included (check_loaded runs under catch_unwind)
+    if let Some((rows, max, _)) = polylight::cli::info::luminance_table(p) {
+        if !rows.iter().flatten().chain([&max]).all(|v| v.is_finite() && *v >= 0.0) {
+            return Err(format!("luminance table {rows:?}, largest {max}"));
+        }
+    }
     for (name, v) in [
         ("flux_lm", p.flux_lm()),
         ("max_cd", p.max_cd()),
