@@ -336,13 +336,15 @@ test('the luminance view: surface luminance (cd/m²) in false colour, its legend
   assert.ok(scale > 0 && Number.isFinite(scale), `scale ${scale}`);
   assert.match(await page.locator('#legend-labels').textContent(), /^0 · .* cd\/m² · .* cd\/m² \(surface luminance\)$/);
   // the hover reads the luminance the view shows (a matte method: ρE/π), then the lux
-  const dev = await page.evaluate(() => { const c = document.getElementById('viewport'); return [c.width >> 1, Math.round(c.height * 0.8)]; });
-  const pixel = async () => JSON.parse(await page.evaluate(([x, y]) => window.polylight.app().pixelInfo(x, y), dev));
+  // (the pixel in the canvas's current size: the progressive resolution may change it with the method)
+  const here = () => page.evaluate(() => { const c = document.getElementById('viewport'); return [c.width >> 1, Math.round(c.height * 0.8)]; });
+  const pixel = async () => JSON.parse(await page.evaluate(([x, y]) => window.polylight.app().pixelInfo(x, y), await here()));
   const matte = await pixel();
+  const dev = await here();
   assert.ok(matte.lux > 0 && matte.reflectance > 0, `pixel info ${JSON.stringify(matte)}`);
   const diffuse = (v) => (v.reflectance * v.lux) / Math.PI;
   assert.ok(Math.abs(matte.luminance_cd_m2 - diffuse(matte)) <= 1e-4 * diffuse(matte), `matte: ${JSON.stringify(matte)}`);
-  const css = await page.evaluate(([x, y]) => { const c = document.getElementById('viewport'); const r = c.getBoundingClientRect(); return [r.left + (x * r.width) / c.width, r.top + (y * r.height) / c.height]; }, dev);
+  const css = await page.evaluate(([x, y]) => { const c = document.getElementById('viewport'); const r = c.getBoundingClientRect(); return [r.left + ((x + 0.5) * r.width) / c.width, r.top + ((y + 0.5) * r.height) / c.height]; }, dev);
   await page.mouse.move(css[0], css[1]);
   await page.waitForFunction(() => / cd\/m² · [\d.]+ lx$/.test(document.getElementById('lux').textContent));
   const [cdText, lxText] = (await page.locator('#lux').textContent()).split(' · ');
