@@ -42,7 +42,7 @@ fn sees_luminaire(x: u32, y: u32, t_max: f32) -> bool {
     let d = camera_ray(x, y);
     for (var li = 0u; li < frame.size.z; li = li + 1u) {
         let t = luminaire_hit(li, o, d);
-        if (t > 0.0 && t <= t_max * (1.0 + 1e-5) + 1e-5) {
+        if (t > 0.0 && t <= surface_reach(t_max)) {
             return true;
         }
     }

@@ -22,3 +22,10 @@ fn luminaire_hit(li: u32, o: vec3f, d: vec3f) -> f32 {
     }
     return t;
 }
+
+// How far along a primary ray a luminaire still counts as in front of the visible surface at distance
+// t_surface: a polygon flush with the surface (a recessed luminaire in its ceiling) is seen. The
+// page's hover (src/web.rs, App.pixelInfo) decides alike.
+fn surface_reach(t_surface: f32) -> f32 {
+    return t_surface * (1.0 + 1e-5) + 1e-5;
+}

@@ -23,7 +23,7 @@ fn lum_seen_main(@builtin(global_invocation_id) gid: vec3u) {
     let gp = gbuf_pos[idx];
     var t_best = 3.0e38;
     if (gp.w >= 0.0) {
-        t_best = length(gp.xyz - o) * (1.0 + 1e-5) + 1e-5;
+        t_best = surface_reach(length(gp.xyz - o));
     }
     var l = -1.0;
     let n = lum_count();

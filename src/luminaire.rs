@@ -63,6 +63,17 @@ pub const MAX_COORD_M: f64 = 1e6;
 /// (use the file's point opening, a [`POINT_SQUARE_M`] square, instead).
 pub const MIN_POLYGON_M: f64 = 1e-6;
 
+/// Whether an extent of the luminous area (metres) is one a polygon can have: finite, ≥ [`MIN_POLYGON_M`].
+fn usable_extent(e: f64) -> bool {
+    e >= MIN_POLYGON_M && e.is_finite()
+}
+
+/// Whether the file's luminous area is an area: not a point, both extents usable. Otherwise
+/// [`Luminaire::new`] gives the luminaire a stand-in polygon (a square for a point, a strip for a line).
+pub fn opening_has_area(o: &crate::photometry::LuminousOpening) -> bool {
+    o.shape != OpeningShape::Point && usable_extent(o.extent_c0_m()) && usable_extent(o.extent_c90_m())
+}
+
 fn fmt_v(v: DVec3) -> String {
     format!("[{},{},{}]", fmt_num(v.x), fmt_num(v.y), fmt_num(v.z))
 }
@@ -145,18 +156,17 @@ impl Luminaire {
                 };
                 let o = &photometry.opening;
                 let (ex, ey) = (o.extent_c0_m(), o.extent_c90_m());
-                let usable = |e: f64| e >= MIN_POLYGON_M && e.is_finite();
-                let local: Vec<(f64, f64)> = if o.shape == OpeningShape::Point || !(usable(ex) || usable(ey)) {
+                let local: Vec<(f64, f64)> = if o.shape == OpeningShape::Point || !(usable_extent(ex) || usable_extent(ey)) {
                     warnings.push(format!(
                         "the luminous area is a point ({} m x {} m); using a {} m square",
                         ex, ey, POINT_SQUARE_M
                     ));
                     let h = POINT_SQUARE_M / 2.0;
                     vec![(-h, -h), (h, -h), (h, h), (-h, h)]
-                } else if !(usable(ex) && usable(ey)) {
+                } else if !opening_has_area(o) {
                     // a line (an IES rectangle of zero width, a vertical circle seen from its nadir):
                     // a strip of its length, POINT_SQUARE_M wide, so the near field keeps its extent
-                    let (a, b) = if usable(ex) { (ex / 2.0, POINT_SQUARE_M / 2.0) } else { (POINT_SQUARE_M / 2.0, ey / 2.0) };
+                    let (a, b) = if usable_extent(ex) { (ex / 2.0, POINT_SQUARE_M / 2.0) } else { (POINT_SQUARE_M / 2.0, ey / 2.0) };
                     warnings.push(format!(
                         "the luminous area has no width ({} m x {} m); using a {} m x {} m strip",
                         ex, ey, 2.0 * a, 2.0 * b

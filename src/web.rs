@@ -832,7 +832,7 @@ impl App {
                 v["auto_tiers"] = json!({ "gauss": t[0], "near": t[1], "clipped": t[2] });
             }
             let surface = (DVec3::new(p[0] as f64, p[1] as f64, p[2] as f64) - cam.position).length();
-            // (nearer than the surface as shaders/luminaire_luminance.wgsl decides it)
+            // (nearer than the surface as shaders/luminaire_hit.wgsl's surface_reach decides it)
             if let Some((i, _, l)) = lum.filter(|(_, t, _)| *t <= surface * (1.0 + 1e-5) + 1e-5) {
                 v["luminaire"] = json!({ "index": i, "luminance_cd_m2": l });
             }

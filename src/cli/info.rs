@@ -1,6 +1,6 @@
 //! `polylight info FILE [--json] [--polar OUT.png]`: what a photometric file says, checked.
 use crate::luminaire::Luminaire;
-use crate::photometry::{OpeningShape, Photometry};
+use crate::photometry::Photometry;
 use serde_json::{Value, json};
 use std::path::Path;
 use std::sync::Arc;
@@ -17,9 +17,7 @@ pub const LUMINANCE_CS: [f64; 8] = [0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0,
 /// plane. None when the file gives no luminous area (a point or a line: the luminaire then gets a
 /// stand-in polygon whose luminance would mean nothing).
 pub fn luminance_table(p: &Photometry) -> Option<(Vec<Vec<f64>>, f64, f64)> {
-    let o = &p.opening;
-    let usable = |e: f64| e.is_finite() && e >= crate::luminaire::MIN_POLYGON_M;
-    if o.shape == OpeningShape::Point || !(usable(o.extent_c0_m()) && usable(o.extent_c90_m())) {
+    if !crate::luminaire::opening_has_area(&p.opening) {
         return None;
     }
     let lum = Luminaire::new(Arc::new(p.clone()), glam::DVec3::ZERO, glam::DVec3::NEG_Z, glam::DVec3::X, None, 0).ok()?;

@@ -355,9 +355,9 @@ impl Renderer {
         let tri_buf = mk("triangles", std::mem::size_of::<TriU>() as u64, st);
         let (_, profile_view, axes_view) = Self::make_profiles(&device, &queue, &[]);
         let (gpos, gnrm, accum, ref_accum) = Self::make_pixel_buffers(&device, 1, 1);
-        let spec_accum = Self::make_spec_buffer(&device, 1, 1);
-        let auto_tiers = Self::make_tier_buffer(&device, 1, 1);
-        let lum_seen = Self::make_lum_seen_buffer(&device, 1, 1);
+        let spec_accum = Self::make_word_buffer(&device, "spec_accum", 1, 1);
+        let auto_tiers = Self::make_word_buffer(&device, "auto tiers", 1, 1);
+        let lum_seen = Self::make_word_buffer(&device, "luminaire luminance", 1, 1);
         let ltc_words = ltc.map(|t| t.gpu_words()).unwrap_or_else(|| vec![0.0; 4]);
         let ltc_buf = mk("ltc table", (ltc_words.len() * 4) as u64, st);
         queue.write_buffer(&ltc_buf, 0, bytemuck::cast_slice(&ltc_words));
@@ -442,19 +442,10 @@ impl Renderer {
         (self.frames, self.ref_frames)
     }
 
-    fn make_spec_buffer(device: &wgpu::Device, w: u32, h: u32) -> wgpu::Buffer {
+    /// A buffer of one 4-byte word per pixel of a w × h frame (`spec_accum`, `auto_tiers`, `lum_seen`).
+    fn make_word_buffer(device: &wgpu::Device, label: &str, w: u32, h: u32) -> wgpu::Buffer {
         let st = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
-        device.create_buffer(&wgpu::BufferDescriptor { label: Some("spec_accum"), size: (w as u64) * (h as u64) * 4, usage: st, mapped_at_creation: false })
-    }
-
-    fn make_lum_seen_buffer(device: &wgpu::Device, w: u32, h: u32) -> wgpu::Buffer {
-        let st = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
-        device.create_buffer(&wgpu::BufferDescriptor { label: Some("luminaire luminance"), size: (w as u64) * (h as u64) * 4, usage: st, mapped_at_creation: false })
-    }
-
-    fn make_tier_buffer(device: &wgpu::Device, w: u32, h: u32) -> wgpu::Buffer {
-        let st = wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::COPY_SRC;
-        device.create_buffer(&wgpu::BufferDescriptor { label: Some("auto tiers"), size: (w as u64) * (h as u64) * 4, usage: st, mapped_at_creation: false })
+        device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: (w as u64) * (h as u64) * 4, usage: st, mapped_at_creation: false })
     }
 
     /// `auto`'s work lists for `cap` pixels per dispatch (shaders/auto.wgsl `AutoWork`).
@@ -747,9 +738,9 @@ impl Renderer {
         }
         let (a, b, c, d) = Self::make_pixel_buffers(&self.device, w, h);
         (self.gpos, self.gnrm, self.accum, self.ref_accum) = (a, b, c, d);
-        self.spec_accum = Self::make_spec_buffer(&self.device, w, h);
-        self.auto_tiers = Self::make_tier_buffer(&self.device, w, h);
-        self.lum_seen = Self::make_lum_seen_buffer(&self.device, w, h);
+        self.spec_accum = Self::make_word_buffer(&self.device, "spec_accum", w, h);
+        self.auto_tiers = Self::make_word_buffer(&self.device, "auto tiers", w, h);
+        self.lum_seen = Self::make_word_buffer(&self.device, "luminaire luminance", w, h);
         (self.width, self.height) = (w, h);
         self.gbuf_dirty = true;
         self.reset();

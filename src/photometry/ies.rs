@@ -536,7 +536,7 @@ pub fn parse(bytes: &[u8]) -> Result<Photometry, ParseError> {
                 "type {kind} vertical angles {v0}–{v1}° do not span −90…90°: the directions beyond them read as dark (LM-63 defines no symmetry in V)"
             ));
         }
-        let lateral = h0.abs() < 1e-9 && nh > 1;
+        let lateral = laterally_symmetric(&horiz);
         if (!lateral && h0 > -90.0 + 1e-6) || h1 < 90.0 - 1e-6 {
             warnings.push(format!(
                 "type {kind} horizontal angles {h0}–{h1}° do not span {}…90°: the directions beyond them read as dark",
@@ -716,6 +716,12 @@ pub fn type_a_to_c(h_angles: &[f64], v_angles: &[f64], rows: &[Vec<f64>]) -> (Ve
     })
 }
 
+/// Whether type A/B horizontal angles are a laterally symmetric table (LM-63-02 §5.16: they start at
+/// 0, so I(−H) = I(H)); one angle alone is not.
+fn laterally_symmetric(h_angles: &[f64]) -> bool {
+    h_angles.first().is_some_and(|&h| h.abs() < 1e-9) && h_angles.len() > 1
+}
+
 /// Resamples a table over (H, V) onto a type C grid (C every 2.5°, γ every 1°): each grid direction
 /// d (luminaire frame, `cgamma_to_direction`) is mapped to its (H, V) in degrees by `to_hv` and looked
 /// up bilinearly. Horizontal angles starting at 0 are laterally symmetric (|H| is looked up);
@@ -728,7 +734,7 @@ fn resample_to_c(
 ) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
     let c_angles: Vec<f64> = (0..144).map(|i| i as f64 * 2.5).collect();
     let g_angles: Vec<f64> = (0..=180).map(|i| i as f64).collect();
-    let lateral_sym = h_angles.first().is_some_and(|&h| h.abs() < 1e-9) && h_angles.len() > 1;
+    let lateral_sym = laterally_symmetric(h_angles);
     let mut out = Vec::with_capacity(c_angles.len() * g_angles.len());
     for &c in &c_angles {
         for &g in &g_angles {
