@@ -7,6 +7,8 @@
 //                camera (lum_seen, shaders/luminaire_luminance.wgsl), on the same scale;
 //   difference:  signed relative difference (E − E_ref) / max(E_ref, floor), black at 0,
 //                red for more light than the reference, blue for less, full colour at ±scale;
+//   (both false-colour views on a linear scale 0 … scale, or on a logarithmic one over disp.b.w decades
+//   below the scale: scale_position);
 //   tiers:       `auto`'s choice (auto_tiers, shaders/auto.wgsl): over a dim shaded picture, green ∝
 //                the luminaires a Gauss rule took, red ∝ the near field's (cubature-adaptive), blue ∝
 //                the clipped point's, each full at 4; plain grey where every luminaire was a point.
@@ -17,7 +19,7 @@
 struct Display {
     size: vec4u,   // width, height, mode (0 shaded, 1 illuminance, 2 difference, 3 tiers, 4 luminance), 1 when the target is *Srgb
     a: vec4f,      // exposure, 1/frames, 1/reference frames, false-colour scale (lux; cd/m² in the luminance view)
-    b: vec4f,      // difference scale, difference floor (lux), split x in pixels (0: no split), unused
+    b: vec4f,      // difference scale, difference floor (lux), split x in pixels (0: no split), log decades (0: linear scale)
 };
 
 @group(0) @binding(0) var<uniform> disp: Display;
@@ -29,6 +31,20 @@ struct Display {
 @group(0) @binding(6) var<storage, read> spec_accum: array<f32>; // specular luminance (cd/m²), cubature+ltc / specular-reference; 0 otherwise
 @group(0) @binding(7) var<storage, read> auto_tiers: array<u32>; // auto's tier counts (tiers view); 0 for other methods
 @group(0) @binding(8) var<storage, read> lum_seen: array<f32>; // luminance view: the luminaire seen there, cd/m² (−1: none)
+
+// The position of v (lux or cd/m²) on the false-colour scale (twin of colormap::scale_position):
+// v / top, or over d = disp.b.w > 0 decades 1 + log₁₀(v / top)/d — 0 at top/10^d, 1 at the top,
+// v ≤ 0 at 0 (falsecolour clamps).
+fn scale_position(v: f32) -> f32 {
+    let top = max(disp.a.w, 1e-30);
+    if (disp.b.w > 0.0) {
+        if (!(v > 0.0)) {
+            return 0.0;
+        }
+        return 1.0 + log2(v / top) * 0.30102999566 / disp.b.w;
+    }
+    return v / top;
+}
 
 // Whether the primary ray of pixel (x, y) (camera_ray.wgsl) meets a luminaire polygon before
 // distance t_max (inclusive, so a polygon flush with a surface is drawn; luminaire_hit.wgsl).
@@ -120,14 +136,14 @@ fn fs_main(@builtin(position) pos: vec4f) -> @location(0) vec4f {
         let s = srgb_encode(v);
         return vec4f(s, s, s, 1.0);
     } else if (disp.size.z == 1u) {
-        c = falsecolour(e / max(disp.a.w, 1e-30));
+        c = falsecolour(scale_position(e));
     } else if (disp.size.z == 4u) {
         var l = gp.w * e / 3.14159265358979 + max(spec_accum[idx] * disp.a.y, 0.0);
         let ls = lum_seen[idx];
         if (ls >= 0.0) {
             l = ls;
         }
-        c = falsecolour(l / max(disp.a.w, 1e-30));
+        c = falsecolour(scale_position(l));
     } else if (disp.size.z == 3u) {
         let t = auto_tiers[idx];
         let k = min(vec3f(f32((t >> 10u) & 1023u), f32(t & 1023u), f32((t >> 20u) & 1023u)) * 0.25, vec3f(1.0));

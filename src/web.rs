@@ -273,6 +273,8 @@ pub struct App {
     exposure_stops: f64,
     lux_scale: f32,
     diff_scale: f32,
+    /// The false-colour views on a logarithmic scale (colormap::LOG_DECADES decades).
+    log_scale: bool,
     /// `None` without `timestamp-query`.
     timer: Option<PassTimer>,
 }
@@ -601,6 +603,29 @@ impl App {
         if s.is_finite() && s > 0.0 {
             self.diff_scale = s;
         }
+    }
+
+    /// The illuminance and luminance views on a logarithmic scale (`true`: colormap::log_scale's
+    /// decades and top) or a linear one (`false`, the default).
+    #[wasm_bindgen(js_name = setLogScale)]
+    pub fn set_log_scale(&mut self, on: bool) {
+        self.log_scale = on;
+    }
+
+    #[wasm_bindgen(js_name = logScale)]
+    pub fn log_scale(&self) -> bool {
+        self.log_scale
+    }
+
+    /// The current false-colour view's scale as [bottom, top, decades]: lux in the illuminance
+    /// view, cd/m² in the luminance view (the other views: the illuminance view's); bottom 0 and
+    /// decades 0 on the linear scale, bottom = top/10^decades on the logarithmic one. What the
+    /// legend labels and the display pass draws.
+    #[wasm_bindgen(js_name = falseColourRange)]
+    pub fn false_colour_range(&self) -> Vec<f64> {
+        let p = self.display_params().0;
+        let (top, d) = (p.lux_scale as f64, p.log_decades as f64);
+        vec![if d > 0.0 { top / 10f64.powf(d) } else { 0.0 }, top, d]
     }
 
     /// The false-colour scale in use (lux).
@@ -1021,6 +1046,7 @@ impl App {
             exposure_stops: 0.0,
             lux_scale: 0.0,
             diff_scale: 0.1,
+            log_scale: false,
             timer: gpu.device.features().contains(wgpu::Features::TIMESTAMP_QUERY).then(|| PassTimer::new(&gpu.device)),
         })
     }
@@ -1063,12 +1089,16 @@ impl App {
             "luminance" => View::Luminance,
             _ => View::Shaded,
         };
+        let log = self.log_scale && matches!(view, View::Illuminance | View::Luminance);
+        let linear_top = if view == View::Luminance { self.luminance_scale() } else { self.lux_scale() };
+        let (top, decades) = if log { colormap::log_scale(view == View::Luminance, linear_top) } else { (linear_top, 0.0) };
         let p = DisplayParams {
             view,
             exposure: (self.scene.exposure * 2f64.powf(self.exposure_stops)) as f32,
-            lux_scale: if view == View::Luminance { self.luminance_scale() } else { self.lux_scale() },
+            lux_scale: top,
             diff_scale: self.diff_scale,
             diff_floor_lux: (1e-3 * self.auto_lux_scale()).max(1e-6),
+            log_decades: decades,
         };
         let split_px = if self.view == "split" { (self.split * self.gpu.config.width as f32).max(1.0) } else { 0.0 };
         (p, split_px)

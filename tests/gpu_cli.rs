@@ -90,6 +90,50 @@ fn bad_arguments_fail_with_one_clear_message() {
     }
 }
 
+/// `--scale log`: the illuminance view drawn on 3 decades below the scale's top, which stderr names;
+/// per pixel (above the scale bar: the top third) the colour of 1 + log10(E/top)/3 for the E of `--raw`. The linear
+/// scale is named too; `--scale log` with a view without a false-colour scale is one error.
+#[test]
+fn log_scale_draws_decades_and_says_so() {
+    let (png, pfm) = (tmp("log.png"), tmp("log.pfm"));
+    let (ok, err) = render(&[&office(), "--method", "cubature", "--width", "64", "--height", "48", "--out", png.to_str().unwrap(), "--raw", pfm.to_str().unwrap(), "--view", "illuminance", "--scale", "log"]);
+    assert!(ok, "{err}");
+    let line = err.lines().find(|l| l.starts_with("scale: ")).unwrap_or_else(|| panic!("no scale line: {err}"));
+    assert!(line.ends_with(" lx (logarithmic, 3 decades)"), "{line}");
+    let nums: Vec<f32> = line.split(' ').filter_map(|w| w.parse().ok()).collect();
+    let (bottom, top) = (nums[0], nums[1]);
+    assert!((top / bottom - 1000.0).abs() < 1e-3, "{line}");
+    let (w, _, e) = polylight::cli::render::read_pfm(&std::fs::read(&pfm).unwrap()).unwrap();
+    let img = tiny_skia::Pixmap::load_png(&png).unwrap();
+    let (mut n, mut worst, mut spread) = (0, 0i32, std::collections::BTreeSet::new());
+    // (the rows above the scale bar, which a 48-pixel image puts from row 17 on)
+    for (i, ev) in e.iter().enumerate().take(e.len() / 3) {
+        if *ev <= 0.0 {
+            continue;
+        }
+        let want = polylight::gpu::colormap::falsecolour(polylight::gpu::colormap::scale_position(*ev, top, 3.0));
+        let p = img.pixels()[i];
+        for (k, got) in [p.red(), p.green(), p.blue()].into_iter().enumerate() {
+            worst = worst.max((got as i32 - (want[k] * 255.0).round() as i32).abs());
+        }
+        spread.insert((polylight::gpu::colormap::scale_position(*ev, top, 3.0) * 10.0).floor() as i32);
+        n += 1;
+    }
+    assert!(n > (w as usize) * 8 && worst <= 2, "{n} pixels, worst channel {worst}");
+    assert!(spread.len() >= 3, "the room's illuminance spans at least 3 tenths of the log scale: {spread:?}");
+    let (ok, err) = render(&[&office(), "--method", "cubature", "--width", "32", "--height", "24", "--out", png.to_str().unwrap(), "--view", "luminance"]);
+    assert!(ok && err.lines().any(|l| l.starts_with("scale: 0 to ") && l.ends_with(" cd/m2 (linear)")), "{err}");
+    for (args, want) in [
+        (vec!["--view", "shaded", "--scale", "log"], "--scale log applies to the illuminance and luminance views (the view is shaded)"),
+        (vec!["--view", "luminance", "--scale", "ln"], "--scale: expected linear or log, got 'ln'"),
+    ] {
+        let mut a = vec![office(), "--out".into(), png.to_str().unwrap().into()];
+        a.extend(args.iter().map(|s| s.to_string()));
+        let (ok, err) = render(&a.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(!ok && err.lines().next().unwrap_or("").contains(want), "{args:?}: {err}");
+    }
+}
+
 #[test]
 fn pfm_is_little_endian_bottom_to_top() {
     let p = tmp("t.pfm");

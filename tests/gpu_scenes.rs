@@ -4,7 +4,7 @@
 mod gpu_common;
 use glam::DVec3;
 use gpu_common::*;
-use polylight::gpu::{DisplayParams, View};
+use polylight::gpu::{DisplayParams, View, colormap};
 use polylight::photometry::Photometry;
 use polylight::scene::Scene;
 use polylight::shading::{self, Method};
@@ -105,7 +105,7 @@ fn adversarial_scene_has_no_nan_inf_or_negative() {
             }
             assert!(e.iter().any(|v| *v > 0.0), "{}: all dark", m.name());
             for view in [View::Shaded, View::Illuminance, View::Luminance] {
-                let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view, exposure: 0.02, lux_scale: 500.0, diff_scale: 0.1, diff_floor_lux: 1.0 })).unwrap();
+                let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view, exposure: 0.02, lux_scale: 500.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap();
                 assert_eq!(px.len(), w * h * 4);
             }
             checked += e.len();
@@ -322,7 +322,7 @@ fn office_golden_image() {
     r.set_scene(&s).unwrap();
     r.set_method(Method::Cubature);
     r.accumulate(1).unwrap();
-    let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Shaded, exposure: s.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0 })).unwrap();
+    let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Shaded, exposure: s.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap();
     let img = tiny_skia::Pixmap::from_vec(px, tiny_skia::IntSize::from_wh(w, h).unwrap()).unwrap();
     let e = pollster::block_on(r.read_illuminance()).unwrap();
     let golden_pfm = golden.with_extension("pfm");
@@ -428,7 +428,7 @@ fn display_formats_agree() {
         r.accumulate(1).unwrap();
         let mut per_view = Vec::new();
         for view in [View::Shaded, View::Illuminance, View::Luminance] {
-            per_view.push(pollster::block_on(r.draw_to_rgba8(&DisplayParams { view, exposure: s.exposure as f32, lux_scale: 1000.0, diff_scale: 0.1, diff_floor_lux: 1.0 })).unwrap());
+            per_view.push(pollster::block_on(r.draw_to_rgba8(&DisplayParams { view, exposure: s.exposure as f32, lux_scale: 1000.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap());
         }
         images.push(per_view);
     }
@@ -593,7 +593,7 @@ fn luminance_view_is_the_false_colour_of_the_surface_luminance() {
             assert!(spec.iter().any(|v| *v > 0.0), "cubature+ltc shows the luminaires' reflections");
         }
         let scale = 50.0f32;
-        let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: scale, diff_scale: 0.1, diff_floor_lux: 1.0 })).unwrap();
+        let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: scale, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap();
         // (where a luminaire is seen, its own luminance: the next test)
         let seen = pollster::block_on(r.read_luminaire_luminance()).unwrap();
         let (mut worst, mut n) = (0i32, 0);
@@ -610,6 +610,28 @@ fn luminance_view_is_the_false_colour_of_the_surface_luminance() {
         }
         eprintln!("{}: luminance view over {n} pixels, worst channel difference {worst}/255", m.name());
         assert!(n > 500 && worst <= 2, "{}: {worst}", m.name());
+        // the logarithmic scale (colormap::log_scale: 5 decades up to 1000 × the linear top): the
+        // colour of 1 + log10(L/top)/5, and it spreads the surfaces over more colours than linear 0 … top·1000
+        let (top, dec) = colormap::log_scale(true, scale);
+        assert_eq!((top, dec), (50_000.0, 5.0));
+        let px_log = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: top, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: dec })).unwrap();
+        let (mut worst_log, mut below, mut colours) = (0i32, 0, std::collections::BTreeSet::new());
+        for i in 0..e.len() {
+            if gp[i][3] < 0.0 || seen[i] >= 0.0 {
+                continue;
+            }
+            let l = gp[i][3] * e[i].max(0.0) / std::f32::consts::PI + spec[i].max(0.0);
+            let t = colormap::scale_position(l, top, dec);
+            below += usize::from(t <= 0.0);
+            let c = colormap::falsecolour(t);
+            for k in 0..3 {
+                worst_log = worst_log.max((px_log[4 * i + k] as i32 - (c[k] * 255.0).round() as i32).abs());
+            }
+            colours.insert([px_log[4 * i], px_log[4 * i + 1], px_log[4 * i + 2]]);
+        }
+        eprintln!("{}: log luminance view: worst channel difference {worst_log}/255, {} colours, {below} pixels at or below its bottom", m.name(), colours.len());
+        assert!(worst_log <= 2, "{}: {worst_log}", m.name());
+        assert!(colours.len() > 50 && below * 10 < n, "{}: {} colours, {below} of {n} below the scale", m.name(), colours.len());
         // the one-pixel read (the page's hover read-out, App.pixelInfo) says the same numbers
         let (mut read, mut glossy) = (0, 0);
         for i in (0..e.len()).step_by(37) {
@@ -659,7 +681,9 @@ fn luminance_view_shows_each_luminaires_own_luminance() {
         s.camera.target = DVec3::new(3.0, 2.0, 2.8);
         r.set_camera(s.camera);
         r.accumulate(1).unwrap();
-        let img = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: scale, diff_scale: 0.1, diff_floor_lux: 1.0 })).unwrap();
+        let img = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: scale, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap();
+        // and on the logarithmic scale, 5 decades up to 10⁶ cd/m²: the lit luminaire within it
+        let img_log = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: 1e6, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 5.0 })).unwrap();
         let ls = pollster::block_on(r.read_luminaire_luminance()).unwrap();
         let (gp, _) = pollster::block_on(r.read_gbuffer()).unwrap();
         let (mut both, mut mismatch, mut worst, mut worst_colour) = (0, 0, 0.0f64, 0i32);
@@ -689,8 +713,10 @@ fn luminance_view_shows_each_luminaires_own_luminance() {
                             seen_dark += 1;
                         }
                         let want = polylight::gpu::colormap::falsecolour(g as f32 / scale);
+                        let want_log = colormap::falsecolour(colormap::scale_position(g as f32, 1e6, 5.0));
                         for ch in 0..3 {
                             worst_colour = worst_colour.max((img[4 * i + ch] as i32 - (want[ch] * 255.0).round() as i32).abs());
+                            worst_colour = worst_colour.max((img_log[4 * i + ch] as i32 - (want_log[ch] * 255.0).round() as i32).abs());
                         }
                     }
                     (None, None) => {}

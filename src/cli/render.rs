@@ -1,8 +1,13 @@
 //! `polylight render SCENE.json --method M --width W --height H --out OUT.png [--raw OUT.pfm]
-//! [--view shaded|illuminance|luminance|difference|tiers] [--frames N]` (issue 4, item 3): the scene rendered
+//! [--view shaded|illuminance|luminance|difference|tiers] [--scale linear|log] [--frames N]` (issue 4, item 3): the scene rendered
 //! headless on the GPU (lavapipe without one); the adapter is printed to stderr. `tiers` (with `auto`,
 //! `auto:T` or `auto+ltc`) shows which method `auto` took where (src/gpu/mod.rs, `View::Tiers`) and
 //! prints the counts per pixel.
+//!
+//! `--scale log` draws the illuminance and luminance views on a logarithmic false-colour scale
+//! (`colormap::log_scale`: the illuminance view's linear top over 3 decades, the luminance view's
+//! 1000 × its linear top over 5, so that the luminaires seen show on it too); the scale bar is
+//! labelled at each decade.
 //!
 //! `--raw` writes the per-pixel illuminance in lux of the visible surface (direct light, before
 //! exposure) as a single-channel little-endian PFM: header `Pf\nW H\n-1.0\n`, then W·H f32, rows
@@ -14,7 +19,7 @@ use crate::shading::Method;
 use std::path::{Path, PathBuf};
 use tiny_skia::{Color, IntSize, Paint, Pixmap, Rect, Transform};
 
-const USAGE: &str = "usage: polylight render SCENE.json [--method M] [--width W] [--height H] --out OUT.png [--raw OUT.pfm] [--view shaded|illuminance|luminance|difference|tiers] [--frames N]";
+const USAGE: &str = "usage: polylight render SCENE.json [--method M] [--width W] [--height H] --out OUT.png [--raw OUT.pfm] [--view shaded|illuminance|luminance|difference|tiers] [--scale linear|log] [--frames N]";
 
 struct Args {
     scene: PathBuf,
@@ -24,12 +29,14 @@ struct Args {
     out: PathBuf,
     raw: Option<PathBuf>,
     view: View,
+    /// `--scale log`.
+    log: bool,
     frames: Option<u32>,
 }
 
 fn parse_args(args: &[String]) -> Result<Args, String> {
     let mut scene = None;
-    let mut a = Args { scene: PathBuf::new(), method: None, width: 640, height: 480, out: PathBuf::new(), raw: None, view: View::Shaded, frames: None };
+    let mut a = Args { scene: PathBuf::new(), method: None, width: 640, height: 480, out: PathBuf::new(), raw: None, view: View::Shaded, log: false, frames: None };
     let mut out = None;
     let mut i = 0;
     while i < args.len() {
@@ -48,6 +55,13 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
             "--out" => out = Some(PathBuf::from(val()?)),
             "--raw" => a.raw = Some(PathBuf::from(val()?)),
             "--view" => a.view = View::parse(val()?).map_err(|e| format!("--view: {e}"))?,
+            "--scale" => {
+                a.log = match val()?.as_str() {
+                    "linear" => false,
+                    "log" => true,
+                    v => return Err(format!("--scale: expected linear or log, got '{v}'")),
+                }
+            }
             "--frames" => {
                 let v = val()?;
                 a.frames = Some(v.parse().ok().filter(|n| (1..=100_000).contains(n)).ok_or_else(|| format!("--frames: expected an integer in 1..=100000, got '{v}'"))?);
@@ -65,6 +79,9 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
     }
     a.scene = scene.ok_or_else(|| format!("missing SCENE.json\n{USAGE}"))?;
     a.out = out.ok_or_else(|| format!("missing --out OUT.png\n{USAGE}"))?;
+    if a.log && !matches!(a.view, View::Illuminance | View::Luminance) {
+        return Err(format!("--scale log applies to the illuminance and luminance views (the view is {})", a.view.name()));
+    }
     Ok(a)
 }
 
@@ -107,7 +124,7 @@ fn run_inner(args: &[String]) -> Result<(), String> {
     if let Some(raw) = &a.raw {
         write_pfm(raw, a.width, a.height, &e)?;
     }
-    let mut params = DisplayParams { view: a.view, exposure: scene.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0 };
+    let mut params = DisplayParams { view: a.view, exposure: scene.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 };
     let mut bar: Option<(f64, bool)> = None;
     // the unit on the scale bar's left label
     let mut unit = "LX";
@@ -142,6 +159,7 @@ fn run_inner(args: &[String]) -> Result<(), String> {
             let (gp, _) = pollster::block_on(r.read_gbuffer())?;
             let spec = pollster::block_on(r.read_specular())?;
             params.lux_scale = scale_top((0..e.len()).filter(|&i| gp[i][3] >= 0.0).map(|i| gp[i][3] * e[i].max(0.0) / std::f32::consts::PI + spec[i].max(0.0)));
+
             bar = Some((params.lux_scale as f64, false));
             unit = "CD/M2";
         }
@@ -171,10 +189,24 @@ fn run_inner(args: &[String]) -> Result<(), String> {
             );
         }
     }
+    if a.log {
+        (params.lux_scale, params.log_decades) = colormap::log_scale(a.view == View::Luminance, params.lux_scale);
+        bar = Some((params.lux_scale as f64, false));
+    }
+    let decades = params.log_decades;
+    if matches!(a.view, View::Illuminance | View::Luminance) {
+        let top = params.lux_scale as f64;
+        let u = if a.view == View::Luminance { "cd/m2" } else { "lx" };
+        if decades > 0.0 {
+            eprintln!("scale: {} to {} {u} (logarithmic, {decades} decades)", significant(top / 10f64.powf(decades as f64)), significant(top));
+        } else {
+            eprintln!("scale: 0 to {} {u} (linear)", significant(top));
+        }
+    }
     let rgba = pollster::block_on(r.draw_to_rgba8(&params))?;
     let mut pm = Pixmap::from_vec(rgba, IntSize::from_wh(a.width, a.height).ok_or("bad image size")?).ok_or("cannot make the image")?;
     if let Some((scale, signed)) = bar {
-        draw_scale_bar(&mut pm, scale, signed, unit);
+        draw_scale_bar(&mut pm, scale, signed, decades, unit);
     }
     pm.save_png(&a.out).map_err(|e| format!("{}: cannot write: {e}", a.out.display()))?;
     eprintln!("wrote {} ({}x{}, method {}, view {:?}, {} frame(s))", a.out.display(), a.width, a.height, method.label(), a.view, r.frames().0);
@@ -238,9 +270,10 @@ pub fn read_pfm(bytes: &[u8]) -> Result<(u32, u32, Vec<f32>), String> {
     Ok((w, h, data))
 }
 
-/// A colour scale with labels in the bottom-right corner: 0 … `scale` in `unit` (lux, cd/m²), or
+/// A colour scale with labels in the bottom-right corner: 0 … `scale` in `unit` (lux, cd/m²), with
+/// `decades` > 0 logarithmic from scale/10^decades to `scale`, labelled at each decade; or
 /// −scale … +scale as a relative difference in percent.
-fn draw_scale_bar(pm: &mut Pixmap, scale: f64, signed: bool, unit: &str) {
+fn draw_scale_bar(pm: &mut Pixmap, scale: f64, signed: bool, decades: f32, unit: &str) {
     let (w, h) = (pm.width() as f32, pm.height() as f32);
     let text_scale = if w >= 480.0 { 2 } else { 1 };
     let bw = (w * 0.4).max(40.0).min(w - 8.0);
@@ -256,6 +289,7 @@ fn draw_scale_bar(pm: &mut Pixmap, scale: f64, signed: bool, unit: &str) {
     let n = bw as usize;
     for i in 0..n {
         let t = (i as f32 + 0.5) / n as f32;
+        // (the bar's position t is the scale position: linear or logarithmic alike)
         let c = if signed { colormap::difference(2.0 * t - 1.0) } else { colormap::falsecolour(t) };
         paint.set_color(Color::from_rgba(c[0], c[1], c[2], 1.0).unwrap_or(Color::WHITE));
         if let Some(r) = Rect::from_xywh(x0 + i as f32, y0, 1.0, bh) {
@@ -273,6 +307,8 @@ fn draw_scale_bar(pm: &mut Pixmap, scale: f64, signed: bool, unit: &str) {
     };
     let labels: Vec<(f32, String)> = if signed {
         vec![(0.0, fmt(-scale)), (0.5, "0".into()), (1.0, fmt(scale))]
+    } else if decades > 0.0 {
+        log_labels(scale, decades, unit)
     } else {
         // the unit goes with the short left label so the three labels never overlap
         vec![(0.0, format!("0 {unit}")), (0.5, fmt(scale / 2.0)), (1.0, fmt(scale))]
@@ -280,6 +316,35 @@ fn draw_scale_bar(pm: &mut Pixmap, scale: f64, signed: bool, unit: &str) {
     for (x, s) in place_labels(&labels, x0, bw, w, text_scale) {
         font::draw_text(pm, &s, x, y0 + bh + 4.0, text_scale, Color::WHITE);
     }
+}
+
+/// The logarithmic scale bar's labels: one per decade from scale/10^decades (with the unit) to
+/// `scale`, at their positions on the bar (colormap::scale_position).
+fn log_labels(scale: f64, decades: f32, unit: &str) -> Vec<(f32, String)> {
+    let n = decades.round().max(1.0) as i32;
+    (0..=n)
+        .map(|k| {
+            let v = scale / 10f64.powi(n - k);
+            let t = colormap::scale_position(v as f32, scale as f32, decades).clamp(0.0, 1.0);
+            (t, if k == 0 { format!("{} {unit}", significant(v)) } else { significant(v) })
+        })
+        .collect()
+}
+
+/// v with at most three significant digits, no trailing zeros ("0.02", "200", "12300").
+pub fn significant(v: f64) -> String {
+    if !(v > 0.0) || !v.is_finite() {
+        return "0".into();
+    }
+    let digits = (2 - v.log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.digits$}");
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
+    if digits == 0 {
+        // round to three significant digits above 1000
+        let p = 10f64.powi(v.log10().floor() as i32 - 2);
+        return format!("{}", (v / p).round() * p);
+    }
+    s
 }
 
 /// Left edges of the scale bar's labels, each at its fraction t of the bar from x0 (the first
@@ -344,6 +409,23 @@ mod tests {
                     assert_eq!(placed.len(), 3, "{w}: {placed:?}");
                 }
             }
+        }
+    }
+
+    /// The logarithmic bar's labels: one per decade at its position, the unit on the first.
+    #[test]
+    fn log_scale_labels() {
+        let l = log_labels(200_000.0, 5.0, "CD/M2");
+        let want = ["2 CD/M2", "20", "200", "2000", "20000", "200000"];
+        assert_eq!(l.len(), 6);
+        for (k, (t, s)) in l.iter().enumerate() {
+            assert_eq!(s, want[k]);
+            assert!((t - k as f32 / 5.0).abs() < 1e-5, "{s} at {t}");
+        }
+        assert_eq!(log_labels(1000.0, 3.0, "LX").iter().map(|x| x.1.as_str()).collect::<Vec<_>>(), ["1 LX", "10", "100", "1000"]);
+        assert_eq!(log_labels(50.0, 3.0, "LX")[0].1, "0.05 LX");
+        for (v, s) in [(0.02, "0.02"), (2.0000001, "2"), (12345.0, "12300"), (0.5, "0.5"), (150.0, "150"), (0.0, "0")] {
+            assert_eq!(significant(v), s, "{v}");
         }
     }
 }

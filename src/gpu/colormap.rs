@@ -20,6 +20,31 @@ pub fn falsecolour(t: f32) -> [f32; 3] {
     [a[0] + (b[0] - a[0]) * f, a[1] + (b[1] - a[1]) * f, a[2] + (b[2] - a[2]) * f]
 }
 
+/// The logarithmic false-colour scale of a view whose linear scale tops at `linear_top` (lux in the
+/// illuminance view, cd/m² in the luminance view): (top, decades), running from top/10^decades to top.
+/// - illuminance: the linear top over 3 decades (1 to 1000 lx for a 1000 lx scale): a room's
+///   surfaces span two to three, and the spill light beyond the beam shows;
+/// - luminance: 1000 × the linear top (the surfaces' luminance) over 5 decades, from a hundredth
+///   of the surfaces' top to a thousand times it — the room's surfaces and the luminaires seen in
+///   it (10³–10⁵ cd/m²) on one picture, what a luminance camera's logarithmic false colour shows.
+pub fn log_scale(luminance: bool, linear_top: f32) -> (f32, f32) {
+    if luminance { (linear_top * 1000.0, 5.0) } else { (linear_top, 3.0) }
+}
+
+/// Position of a value v on a false-colour scale with top `top`, as `scale_position` in
+/// display.wgsl: v / top (linear, `decades` ≤ 0), or 1 + log₁₀(v / top) / decades (logarithmic:
+/// 0 at top / 10^decades, 1 at top; v ≤ 0 at 0). Not clamped; [`falsecolour`] clamps.
+pub fn scale_position(v: f32, top: f32, decades: f32) -> f32 {
+    let top = top.max(1e-30);
+    if decades > 0.0 {
+        if !(v > 0.0) {
+            return 0.0;
+        }
+        return 1.0 + (v / top).log2() * std::f32::consts::LOG10_2 / decades;
+    }
+    v / top
+}
+
 /// Colour of a signed relative difference s ∈ [−1, 1] (clamped): black at 0, red > 0, blue < 0.
 pub fn difference(s: f32) -> [f32; 3] {
     let s = s.clamp(-1.0, 1.0);
@@ -39,4 +64,29 @@ pub fn nice_ceil(v: f64) -> f64 {
         }
     }
     10.0 * base
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The linear scale is v / top; the logarithmic one puts each decade at 1/decades of the bar,
+    /// the bottom decade at 0 and the top at 1, and 0, negative or NaN values at 0.
+    #[test]
+    fn scale_positions() {
+        assert_eq!(scale_position(250.0, 1000.0, 0.0), 0.25);
+        assert_eq!(scale_position(0.0, 1000.0, 0.0), 0.0);
+        for (v, t) in [(1.0f32, 0.0f32), (10.0, 1.0 / 3.0), (100.0, 2.0 / 3.0), (1000.0, 1.0), (1e4, 4.0 / 3.0)] {
+            assert!((scale_position(v, 1000.0, 3.0) - t).abs() < 1e-6, "{v}: {}", scale_position(v, 1000.0, 3.0));
+        }
+        for v in [0.0f32, -5.0, f32::NAN] {
+            assert_eq!(scale_position(v, 1000.0, 3.0), 0.0, "{v}");
+        }
+        // below the bottom: below 0, drawn in the bottom colour (falsecolour clamps)
+        assert!(scale_position(0.1, 1000.0, 3.0) < 0.0);
+        assert_eq!(falsecolour(scale_position(0.1, 1000.0, 3.0)), STOPS[0]);
+        // the views' log scales: lux keeps its top over 3 decades; cd/m² goes 1000 × above over 5
+        assert_eq!(log_scale(false, 500.0), (500.0, 3.0));
+        assert_eq!(log_scale(true, 200.0), (200_000.0, 5.0));
+    }
 }

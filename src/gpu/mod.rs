@@ -57,6 +57,17 @@ pub enum View {
 }
 
 impl View {
+    /// The name [`View::parse`] reads.
+    pub fn name(&self) -> &'static str {
+        match self {
+            View::Shaded => "shaded",
+            View::Illuminance => "illuminance",
+            View::Difference => "difference",
+            View::Tiers => "tiers",
+            View::Luminance => "luminance",
+        }
+    }
+
     pub fn parse(s: &str) -> Result<View, String> {
         match s {
             "shaded" => Ok(View::Shaded),
@@ -138,6 +149,9 @@ pub struct DisplayParams {
     pub diff_scale: f32,
     /// Denominator floor of the relative difference, lux.
     pub diff_floor_lux: f32,
+    /// The illuminance and luminance views' scale: 0 linear (0 to `lux_scale`), d > 0 logarithmic
+    /// over d decades (`lux_scale`/10^d to `lux_scale`; colormap::scale_position).
+    pub log_decades: f32,
 }
 
 /// The rectangle test of `shading::mc` (in f64, before the vertices are rounded to f32).
@@ -1179,7 +1193,7 @@ impl Renderer {
         let du = DisplayU {
             size: [self.width, self.height, mode, self.target_format.is_srgb() as u32],
             a: [p.exposure, inv(self.frames), inv(self.ref_frames), p.lux_scale],
-            b: [p.diff_scale, p.diff_floor_lux, split_px.max(0.0), 0.0],
+            b: [p.diff_scale, p.diff_floor_lux, split_px.max(0.0), p.log_decades.max(0.0)],
             _pad: [0.0; 4],
         };
         self.queue.write_buffer(&self.disp_buf, 0, bytemuck::bytes_of(&du));

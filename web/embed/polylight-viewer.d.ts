@@ -44,8 +44,10 @@ export declare class PolylightViewer extends HTMLElement {
   rows: number | null;
   /** Luminaires along X (1–20); null: the room's default. */
   cols: number | null;
-  /** "shaded" | "illuminance" | "polar". */
+  /** "shaded" | "illuminance" | "luminance" | "polar". */
   view: string;
+  /** The illuminance and luminance views' false-colour scale: "linear" (default) | "log" (3 decades of lux; 5 of cd/m², the surfaces and the luminaires seen). */
+  scale: string;
   /** A `polylight shade` method name; default "auto" (→ "cubature" where the wasm has no "auto"). */
   method: string;
   /** "YAW PITCH DISTANCE", e.g. "-35deg 20deg 4m"; parts may be "auto". */

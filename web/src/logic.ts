@@ -170,6 +170,36 @@ export function formatLuminance(v: number): string {
   return formatLux(v).replace(/ lx$/, ' cd/m²');
 }
 
+/** A value on a scale's label: at most three significant digits, thousands grouped from 10 000 on ("0.02", "2000", "20 000"). */
+export function formatScaleValue(v: number): string {
+  if (!(v > 0) || !Number.isFinite(v)) return '0';
+  const e = Math.floor(Math.log10(v));
+  const r = Number(v.toPrecision(3));
+  if (e >= 4) return Math.round(r).toString().replace(/\B(?=(\d{3})+(?!\d))/g, ' ');
+  return r.toString();
+}
+
+/**
+ * The illuminance or luminance view's legend labels for App.falseColourRange's [bottom, top,
+ * decades]: "0 · top/2 · top" on the linear scale (decades 0), one label per decade from bottom to
+ * top on the logarithmic one; the unit after the last value, then "(log; note)", "(log)" or "(note)".
+ */
+export function falseColourLabels(view: 'illuminance' | 'luminance', range: ArrayLike<number>, note = ''): string {
+  const lo = Number(range[0]);
+  const hi = Number(range[1]);
+  const decades = Number(range[2] ?? 0);
+  const unit = view === 'luminance' ? 'cd/m²' : 'lx';
+  const fmt = view === 'luminance' ? formatLuminance : formatLux;
+  const log = decades > 0 && lo > 0 && hi > lo;
+  const tail = [log ? 'log' : '', note].filter((x) => x).join('; ');
+  const suffix = tail ? ` (${tail})` : '';
+  if (!log) return `0 · ${fmt(hi / 2)} · ${fmt(hi)}${suffix}`;
+  const n = Math.max(1, Math.round(decades));
+  const vals: string[] = [];
+  for (let k = 0; k <= n; k++) vals.push(formatScaleValue(hi / 10 ** (n - k)));
+  return `${vals.join(' · ')} ${unit}${suffix}`;
+}
+
 /** The current method's illuminance error against the reference over the frame (App.frameError). */
 export interface FrameError { nrmse: number; mean_rel: number; max_rel: number; lit: number; frames: number; reference_frames: number }
 

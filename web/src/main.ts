@@ -2,7 +2,7 @@
 // No light is computed here; see src/web.rs for the API and docs/conventions.md for the frame.
 import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
-  isPhotometryFile, isSceneFile, isGlossyMethod, splitMethod, joinMethod, methodParam, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux, formatLuminance,
+  isPhotometryFile, isSceneFile, isGlossyMethod, splitMethod, joinMethod, methodParam, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux, formatLuminance, falseColourLabels,
   sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel, dropPositions,
   formatFrameError, EditHistory, withViewOf, sceneSummary, duplicateSpot, nudgeDelta, snapTo, type FrameError, type Orbit,
 } from './logic.ts';
@@ -714,6 +714,11 @@ function wireControls(): void {
     dirty = true;
     restart = true;
   });
+  $<HTMLInputElement>('log-scale').addEventListener('change', (e) => {
+    app!.setLogScale((e.target as HTMLInputElement).checked);
+    showLegend();
+    dirty = true;
+  });
   $<HTMLInputElement>('plan').addEventListener('change', (e) => {
     plan = (e.target as HTMLInputElement).checked;
     applyCamera();
@@ -1283,14 +1288,10 @@ function showLegend(): void {
     const stops: string[] = [];
     for (let i = 0; i + 2 < st.length; i += 3) stops.push(`rgb(${[st[i], st[i + 1], st[i + 2]].map((v) => Math.round((v ?? 0) * 255)).join(',')})`);
     bar.style.background = `linear-gradient(to right, ${stops.join(', ')})`;
-    if (view === 'illuminance') {
-      const lx = app.luxScale();
-      labels.textContent = `0 · ${formatLux(lx / 2)} · ${formatLux(lx)}`;
-    } else {
-      // the luminance leaving the surfaces towards the camera (ρE/π + the glossy methods' specular term)
-      const cd = app.luminanceScale();
-      labels.textContent = `0 · ${formatLuminance(cd / 2)} · ${formatLuminance(cd)} (surface luminance)`;
-    }
+    // the scale the display pass uses (linear, or logarithmic with #log-scale): lux, or the
+    // luminance towards the camera of the surfaces (ρE/π + the glossy methods' specular term) and
+    // of the luminaires seen (their I/(A·|cos θ|)), white above the top
+    labels.textContent = falseColourLabels(view, app.falseColourRange(), view === 'luminance' ? 'surfaces and luminaires' : '');
   } else {
     bar.style.background = 'linear-gradient(to right, rgb(0,89,255), rgb(0,0,0), rgb(255,64,0))';
     labels.textContent = `−${(diffScale * 100).toFixed(0)} % · 0 · +${(diffScale * 100).toFixed(0)} %  (method − reference) / reference`;
@@ -1333,6 +1334,7 @@ async function recover(): Promise<void> {
     compiled.clear(); // a new device compiles its pipelines again
     fresh.setScene(json);
     fresh.setView(view);
+    fresh.setLogScale($<HTMLInputElement>('log-scale').checked);
     fresh.resize(canvas.width, canvas.height);
     app = fresh;
     dirty = true;

@@ -236,6 +236,14 @@ export function parseView(v: string | null): ViewName {
   throw new Error(`view="${v}": expected shaded, illuminance, luminance or polar`);
 }
 
+/** `scale`: linear (default) or log — the illuminance and luminance views' false-colour scale. */
+export function parseScale(v: string | null): 'linear' | 'log' {
+  const s = (v ?? '').trim().toLowerCase();
+  if (s === '' || s === 'linear') return 'linear';
+  if (s === 'log') return 'log';
+  throw new Error(`scale="${v}": expected linear or log`);
+}
+
 /** `interaction`: orbit (default) | none; also on/off, true/false. */
 /** `loading`: lazy (default) or eager. */
 export function parseLoading(v: string | null): 'lazy' | 'eager' {

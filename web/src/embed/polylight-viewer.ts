@@ -9,7 +9,7 @@ import {
 } from './runtime.ts';
 import {
   ROOMS, isPreset, roomFromScene, parseNumberAttr, parseCountAttr, parseAngleAttr, angleDeg, parseSpacing, layout, mountingZ, parseOrbit,
-  resolveOrbit, cameraFor, autoExposure, parseView, parseInteraction, parseLoading, formatOrbit, maxInside, type Room, type Vec3,
+  resolveOrbit, cameraFor, autoExposure, parseView, parseScale, parseInteraction, parseLoading, formatOrbit, maxInside, type Room, type Vec3,
 } from './logic.ts';
 import { CSS } from './style.ts';
 
@@ -31,7 +31,7 @@ export interface PolylightChangeDetail { source: 'attribute' | 'interaction'; ca
 
 const ATTRS = [
   'src', 'room', 'mounting-height', 'spacing', 'rows', 'cols', 'view', 'method', 'camera-orbit', 'poster',
-  'loading', 'interaction', 'rotation', 'tilt',
+  'loading', 'interaction', 'rotation', 'tilt', 'scale',
 ] as const;
 
 let sheet: CSSStyleSheet | null = null;
@@ -177,6 +177,9 @@ export class PolylightViewer extends HTMLElement implements Drawable {
   set cols(v: number | null) { this.setOrRemove('cols', v); }
   get view(): string { return this.getAttribute('view') ?? 'shaded'; }
   set view(v: string) { this.setAttribute('view', v); }
+  /** The illuminance and luminance views' false-colour scale: "linear" (default) or "log". */
+  get scale(): string { return this.getAttribute('scale') ?? 'linear'; }
+  set scale(v: string) { this.setAttribute('scale', v); }
   get method(): string { return this.getAttribute('method') ?? 'auto'; }
   set method(v: string) { this.setAttribute('method', v); }
   get cameraOrbit(): string { return this.getAttribute('camera-orbit') ?? ''; }
@@ -320,8 +323,10 @@ export class PolylightViewer extends HTMLElement implements Drawable {
     if (this.frames === 0) this.setState('loading');
     this.status(this.frames === 0 ? 'loading…' : null);
     let view;
+    let scale;
     try {
       view = parseView(this.getAttribute('view'));
+      scale = parseScale(this.getAttribute('scale'));
       parseInteraction(this.getAttribute('interaction'));
       parseLoading(this.getAttribute('loading'));
     } catch (e) {
@@ -428,6 +433,7 @@ export class PolylightViewer extends HTMLElement implements Drawable {
       };
       app.setScene(JSON.stringify(scene));
       app.setView(view === 'illuminance' || view === 'luminance' ? view : 'shaded');
+      app.setLogScale(scale === 'log');
       this._method = method;
     } catch (e) {
       this.showError('attribute', errText(e));
@@ -482,14 +488,19 @@ export class PolylightViewer extends HTMLElement implements Drawable {
     this.drawViewLegend();
   }
 
-  /** The false-colour views' legend: lux (illuminance) or the surfaces' cd/m² (luminance). */
+  /**
+   * The false-colour views' legend: lux (illuminance) or cd/m² (luminance: the surfaces and the
+   * luminaires seen), from 0 on the linear scale, from the bottom decade on the log one
+   * (App.falseColourRange).
+   */
   private drawViewLegend(): void {
-    if (!this.app) return;
-    if (this.view === 'illuminance') this.drawLegend(formatLux(this.app.luxScale()));
-    else if (this.view === 'luminance') this.drawLegend(formatLuminance(this.app.luminanceScale()));
+    if (!this.app || (this.view !== 'illuminance' && this.view !== 'luminance')) return;
+    const [lo = 0, hi = 0] = this.app.falseColourRange();
+    const fmt = this.view === 'illuminance' ? formatLux : formatLuminance;
+    this.drawLegend(lo > 0 ? fmt(lo) : '0', fmt(hi));
   }
 
-  private drawLegend(top: string): void {
+  private drawLegend(bottom: string, top: string): void {
     const stops = colormapStops();
     const cols: string[] = [];
     const n = stops.length / 3;
@@ -503,7 +514,7 @@ export class PolylightViewer extends HTMLElement implements Drawable {
     const ticks = document.createElement('div');
     ticks.className = 'ticks';
     const a = document.createElement('span');
-    a.textContent = '0';
+    a.textContent = bottom;
     const b = document.createElement('span');
     b.textContent = top;
     ticks.append(a, b);

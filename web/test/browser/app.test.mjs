@@ -334,7 +334,26 @@ test('the luminance view: surface luminance (cd/m²) in false colour, its legend
   assert.equal(await page.locator('#legend').isHidden(), false);
   const scale = await page.evaluate(() => window.polylight.app().luminanceScale());
   assert.ok(scale > 0 && Number.isFinite(scale), `scale ${scale}`);
-  assert.match(await page.locator('#legend-labels').textContent(), /^0 · .* cd\/m² · .* cd\/m² \(surface luminance\)$/);
+  assert.match(await page.locator('#legend-labels').textContent(), /^0 · .* cd\/m² · .* cd\/m² \(surfaces and luminaires\)$/);
+  // the log scale (#log-scale): 5 decades up to 1000 × the linear top, a label a decade; then the
+  // illuminance view's 3 decades below its own top; unticked, linear again
+  await page.check('#log-scale');
+  await settle(page);
+  const logged = await canvasPixels(page);
+  assert.ok(meanAbsDiff(lum, logged) > 0.01, 'the log scale looks like the linear one');
+  const [lo, hi, dec] = await page.evaluate(() => Array.from(window.polylight.app().falseColourRange()));
+  assert.ok(dec === 5 && Math.abs(hi - 1000 * scale) <= 1e-3 * hi && Math.abs(lo - hi / 1e5) <= 1e-6 * hi, `range ${[lo, hi, dec]} for the linear top ${scale}`);
+  assert.match(await page.locator('#legend-labels').textContent(), /^[\d.]+ · [\d.]+ · [\d.]+ · [\d ]+ · [\d ]+ · [\d ]+ cd\/m² \(log; surfaces and luminaires\)$/);
+  await page.selectOption('#view', 'illuminance');
+  await settle(page);
+  const lx = await page.evaluate(() => [window.polylight.app().luxScale(), ...window.polylight.app().falseColourRange()]);
+  assert.ok(lx[3] === 3 && lx[2] === lx[0] && Math.abs(lx[1] - lx[0] / 1000) <= 1e-6 * lx[0], `illuminance range ${lx}`);
+  assert.match(await page.locator('#legend-labels').textContent(), / lx \(log\)$/);
+  assert.ok(meanAbsDiff(illum, await canvasPixels(page)) > 0.01, 'the log illuminance view looks like the linear one');
+  await page.uncheck('#log-scale');
+  await page.selectOption('#view', 'luminance');
+  await settle(page);
+  assert.deepEqual(Array.from(await page.evaluate(() => Array.from(window.polylight.app().falseColourRange()))), [0, scale, 0]);
   // the hover reads the luminance the view shows (a matte method: ρE/π), then the lux
   // (the pixel in the canvas's current size: the progressive resolution may change it with the method)
   const here = () => page.evaluate(() => { const c = document.getElementById('viewport'); return [c.width >> 1, Math.round(c.height * 0.8)]; });

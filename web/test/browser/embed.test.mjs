@@ -221,6 +221,12 @@ test('attributes change the view, reflect to properties and fire change events',
   const lum = await step(() => document.getElementById('v').setAttribute('view', 'luminance'));
   assert.ok(meanAbsDiff(illum, lum) > 0.5, 'luminance view looks like the illuminance view');
   assert.match(await page.evaluate(() => document.getElementById('v').shadowRoot.querySelector('[part=legend]').textContent), /cd\/m²$/);
+  // scale="log": the same view on five decades, the legend from its bottom decade (not 0)
+  const logged = await step(() => { document.getElementById('v').scale = 'log'; });
+  assert.equal(await page.getAttribute('#v', 'scale'), 'log');
+  assert.ok(meanAbsDiff(lum, logged) > 0.5, 'the log scale looks like the linear one');
+  assert.match(await page.evaluate(() => document.getElementById('v').shadowRoot.querySelector('[part=legend]').textContent), /^[1-9][\d.]* cd\/m²[\d ]+cd\/m²$/);
+  await step(() => document.getElementById('v').removeAttribute('scale'));
   // property → attribute
   await step(() => { const v = document.getElementById('v'); v.view = 'shaded'; v.cols = 3; });
   assert.equal(await page.getAttribute('#v', 'cols'), '3');

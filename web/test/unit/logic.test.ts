@@ -4,6 +4,7 @@ import {
   isPhotometryFile, isSceneFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux, formatLuminance,
   sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions, duplicateSpot, nudgeDelta, snapTo,
   formatPercent, formatFrameError, splitMethod, joinMethod, methodParam, EditHistory, editKey, withViewOf, sceneSummary,
+  formatScaleValue, falseColourLabels,
 } from '../../src/logic.ts';
 
 test('relative errors read as percentages', () => {
@@ -127,6 +128,23 @@ test('lux formatting', () => {
   assert.equal(formatLuminance(123.4), '123 cd/m²');
   assert.equal(formatLuminance(0.5), '0.500 cd/m²');
   assert.equal(formatLuminance(Infinity), '—');
+});
+
+test('false-colour legends: 0 · half · top on the linear scale, one label a decade on the log one', () => {
+  assert.equal(falseColourLabels('illuminance', [0, 1000, 0]), '0 · 500 lx · 1000 lx');
+  assert.equal(falseColourLabels('luminance', [0, 200, 0]), '0 · 100 cd/m² · 200 cd/m²');
+  assert.equal(falseColourLabels('illuminance', [1, 1000, 3]), '1 · 10 · 100 · 1000 lx (log)');
+  assert.equal(falseColourLabels('luminance', Float64Array.from([2, 200000, 5])), '2 · 20 · 200 · 2000 · 20 000 · 200 000 cd/m² (log)');
+  assert.equal(falseColourLabels('illuminance', [0.05, 50, 3]), '0.05 · 0.5 · 5 · 50 lx (log)');
+  assert.equal(falseColourLabels('luminance', [2, 200000, 5], 'surfaces and luminaires'), '2 · 20 · 200 · 2000 · 20 000 · 200 000 cd/m² (log; surfaces and luminaires)');
+  assert.equal(falseColourLabels('luminance', [0, 200, 0], 'surfaces and luminaires'), '0 · 100 cd/m² · 200 cd/m² (surfaces and luminaires)');
+  // a range that is not logarithmic after all reads as linear
+  assert.equal(falseColourLabels('illuminance', [0, 50, 3]), '0 · 25.0 lx · 50.0 lx');
+  assert.equal(formatScaleValue(0.02), '0.02');
+  assert.equal(formatScaleValue(12345), '12 300');
+  assert.equal(formatScaleValue(2000000), '2 000 000');
+  assert.equal(formatScaleValue(0), '0');
+  assert.equal(formatScaleValue(NaN), '0');
 });
 
 test('scene hash round trip, including non-ASCII', () => {
