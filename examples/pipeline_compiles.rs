@@ -45,7 +45,7 @@ fn main() {
         println!("{:20} frames {} ms", m.label(), ts.join(" "));
     }
     for view in [View::Shaded, View::Shaded, View::Illuminance, View::Illuminance] {
-        let p = DisplayParams { view, exposure: 1.0, lux_scale: 500.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 };
+        let p = DisplayParams { view, exposure: 1.0, lux_scale: 500.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0, contours: false };
         let t0 = Instant::now();
         pollster::block_on(r.draw_to_rgba8(&p)).unwrap();
         println!("draw {view:?} {:9.1} ms", t0.elapsed().as_secs_f64() * 1e3);

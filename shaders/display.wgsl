@@ -8,7 +8,8 @@
 //   difference:  signed relative difference (E − E_ref) / max(E_ref, floor), black at 0,
 //                red for more light than the reference, blue for less, full colour at ±scale;
 //   (both false-colour views on a linear scale 0 … scale, or on a logarithmic one over disp.b.w decades
-//   below the scale: scale_position);
+//   below the scale: scale_position; with disp.c.x = 1 contour lines where the value crosses a tenth
+//   of the linear scale or a 1–2–5 step of the logarithmic one, drawn at a quarter of the colour);
 //   tiers:       `auto`'s choice (auto_tiers, shaders/auto.wgsl): over a dim shaded picture, green ∝
 //                the luminaires a Gauss rule took, red ∝ the near field's (cubature-adaptive), blue ∝
 //                the clipped point's, each full at 4; plain grey where every luminaire was a point.
@@ -20,6 +21,7 @@ struct Display {
     size: vec4u,   // width, height, mode (0 shaded, 1 illuminance, 2 difference, 3 tiers, 4 luminance), 1 when the target is *Srgb
     a: vec4f,      // exposure, 1/frames, 1/reference frames, false-colour scale (lux; cd/m² in the luminance view)
     b: vec4f,      // difference scale, difference floor (lux), split x in pixels (0: no split), log decades (0: linear scale)
+    c: vec4f,      // 1: contour lines in the false-colour views (0: none), unused ×3
 };
 
 @group(0) @binding(0) var<uniform> disp: Display;
@@ -44,6 +46,58 @@ fn scale_position(v: f32) -> f32 {
         return 1.0 + log2(v / top) * 0.30102999566 / disp.b.w;
     }
     return v / top;
+}
+
+// The contour band of v (lux or cd/m²) on the current scale (twin of colormap::contour_level):
+// linear, tenths of the top (⌊10·v/top⌋, 10 from the top on); logarithmic, the 1–2–5 steps
+// (3k, 3k + 1, 3k + 2 for v in [1, 2), [2, 5), [5, 10) × 10^k), the top's band above the top and
+// one band (LEVEL_BELOW) below the scale's bottom. A contour line is drawn where a pixel's band
+// differs from its right or lower neighbour's.
+const LEVEL_BELOW: i32 = -1000000;
+fn contour_level(v: f32) -> i32 {
+    let top = max(disp.a.w, 1e-30);
+    if (disp.b.w > 0.0) {
+        let bottom = top * exp2(-disp.b.w * 3.321928095);
+        if (!(v >= bottom)) {
+            return LEVEL_BELOW;
+        }
+        let l = log2(min(v, top)) * 0.30102999566;
+        let k = floor(l);
+        let f = l - k;
+        return i32(k) * 3 + select(select(0, 1, f >= 0.30103), 2, f >= 0.69897);
+    }
+    return i32(floor(10.0 * min(max(v, 0.0) / top, 1.0)));
+}
+
+// The value a false-colour view shows at pixel i (the illuminance, or in the luminance view the
+// surface's luminance ρE/π + the specular term, or the luminaire's seen there), from the method's
+// accumulator or (split) the reference's.
+fn shown_value(i: u32, split: bool) -> f32 {
+    var e = max(accum[i] * disp.a.y, 0.0);
+    if (split) {
+        e = max(ref_accum[i] * disp.a.z, 0.0);
+    }
+    if (disp.size.z != 4u) {
+        return e;
+    }
+    let ls = lum_seen[i];
+    if (ls >= 0.0) {
+        return ls;
+    }
+    return gbuf_pos[i].w * e / 3.14159265358979 + max(spec_accum[i] * disp.a.y, 0.0);
+}
+
+// Whether pixel (x, y) (index i, value v) lies on a contour: its band differs from that of its
+// right or its lower neighbour where that one shows a surface (colormap::on_contour).
+fn on_contour(x: u32, y: u32, i: u32, split: bool, v: f32) -> bool {
+    let lv = contour_level(v);
+    if (x + 1u < disp.size.x && gbuf_pos[i + 1u].w >= 0.0 && contour_level(shown_value(i + 1u, split)) != lv) {
+        return true;
+    }
+    if (y + 1u < disp.size.y && gbuf_pos[i + disp.size.x].w >= 0.0 && contour_level(shown_value(i + disp.size.x, split)) != lv) {
+        return true;
+    }
+    return false;
 }
 
 // Whether the primary ray of pixel (x, y) (camera_ray.wgsl) meets a luminaire polygon before
@@ -135,15 +189,13 @@ fn fs_main(@builtin(position) pos: vec4f) -> @location(0) vec4f {
         }
         let s = srgb_encode(v);
         return vec4f(s, s, s, 1.0);
-    } else if (disp.size.z == 1u) {
-        c = falsecolour(scale_position(e));
-    } else if (disp.size.z == 4u) {
-        var l = gp.w * e / 3.14159265358979 + max(spec_accum[idx] * disp.a.y, 0.0);
-        let ls = lum_seen[idx];
-        if (ls >= 0.0) {
-            l = ls;
+    } else if (disp.size.z == 1u || disp.size.z == 4u) {
+        let v = shown_value(idx, split);
+        c = falsecolour(scale_position(v));
+        // contour lines: a quarter of the colour
+        if (disp.c.x > 0.0 && on_contour(x, y, idx, split, v)) {
+            c = 0.25 * c;
         }
-        c = falsecolour(scale_position(l));
     } else if (disp.size.z == 3u) {
         let t = auto_tiers[idx];
         let k = min(vec3f(f32((t >> 10u) & 1023u), f32(t & 1023u), f32((t >> 20u) & 1023u)) * 0.25, vec3f(1.0));

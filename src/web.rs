@@ -273,8 +273,10 @@ pub struct App {
     exposure_stops: f64,
     lux_scale: f32,
     diff_scale: f32,
-    /// The false-colour views on a logarithmic scale (colormap::LOG_DECADES decades).
+    /// The false-colour views on a logarithmic scale (colormap::log_scale).
     log_scale: bool,
+    /// Contour lines in the false-colour views (colormap::contour_level).
+    contours: bool,
     /// `None` without `timestamp-query`.
     timer: Option<PassTimer>,
 }
@@ -615,6 +617,19 @@ impl App {
     #[wasm_bindgen(js_name = logScale)]
     pub fn log_scale(&self) -> bool {
         self.log_scale
+    }
+
+    /// Contour lines in the illuminance and luminance views: at each tenth of the linear scale's
+    /// top (every 100 lx of a 1000 lx scale), at the 1–2–5 steps of the logarithmic one
+    /// (colormap::contour_level) — isolux lines on the floor in plan view.
+    #[wasm_bindgen(js_name = setContours)]
+    pub fn set_contours(&mut self, on: bool) {
+        self.contours = on;
+    }
+
+    #[wasm_bindgen(js_name = contours)]
+    pub fn contours(&self) -> bool {
+        self.contours
     }
 
     /// The current false-colour view's scale as [bottom, top, decades]: lux in the illuminance
@@ -1047,6 +1062,7 @@ impl App {
             lux_scale: 0.0,
             diff_scale: 0.1,
             log_scale: false,
+            contours: false,
             timer: gpu.device.features().contains(wgpu::Features::TIMESTAMP_QUERY).then(|| PassTimer::new(&gpu.device)),
         })
     }
@@ -1099,6 +1115,7 @@ impl App {
             diff_scale: self.diff_scale,
             diff_floor_lux: (1e-3 * self.auto_lux_scale()).max(1e-6),
             log_decades: decades,
+            contours: self.contours && matches!(view, View::Illuminance | View::Luminance),
         };
         let split_px = if self.view == "split" { (self.split * self.gpu.config.width as f32).max(1.0) } else { 0.0 };
         (p, split_px)

@@ -515,7 +515,7 @@ fn tiers_view_counts_match_cpu() {
             assert!(gpu_sum[k].abs_diff(cpu_sum[k]) * 100 <= cpu_sum[k].max(1) * 2 + 100, "{name}: tier {k}: GPU {} vs CPU {}", gpu_sum[k], cpu_sum[k]);
         }
         // the view: a Gauss-rule pixel is green-dominated, a point-only one grey
-        let img = pollster::block_on(r.draw_to_rgba8(&polylight::gpu::DisplayParams { view: polylight::gpu::View::Tiers, exposure: s.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap();
+        let img = pollster::block_on(r.draw_to_rgba8(&polylight::gpu::DisplayParams { view: polylight::gpu::View::Tiers, exposure: s.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0, contours: false })).unwrap();
         let px = |i: usize| [img[4 * i], img[4 * i + 1], img[4 * i + 2]];
         if let Some(i) = (0..tiers.len()).find(|&i| gp[i][3] >= 0.0 && tiers[i][0] >= 2 && tiers[i][1] == 0 && tiers[i][2] == 0) {
             let [r_, g, b] = px(i);

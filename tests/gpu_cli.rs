@@ -126,12 +126,34 @@ fn log_scale_draws_decades_and_says_so() {
     for (args, want) in [
         (vec!["--view", "shaded", "--scale", "log"], "--scale log applies to the illuminance and luminance views (the view is shaded)"),
         (vec!["--view", "luminance", "--scale", "ln"], "--scale: expected linear or log, got 'ln'"),
+        (vec!["--view", "difference", "--contours"], "--contours applies to the illuminance and luminance views (the view is difference)"),
     ] {
         let mut a = vec![office(), "--out".into(), png.to_str().unwrap().into()];
         a.extend(args.iter().map(|s| s.to_string()));
         let (ok, err) = render(&a.iter().map(String::as_str).collect::<Vec<_>>());
         assert!(!ok && err.lines().next().unwrap_or("").contains(want), "{args:?}: {err}");
     }
+}
+
+/// `--contours` darkens the contour pixels of the illuminance view (tests/gpu_scenes.rs checks where):
+/// the same picture otherwise.
+#[test]
+fn contours_darken_some_pixels() {
+    let (a, b) = (tmp("plain.png"), tmp("contours.png"));
+    for (png, extra) in [(&a, None), (&b, Some("--contours"))] {
+        let mut args = vec![office(), "--method".into(), "cubature".into(), "--width".into(), "64".into(), "--height".into(), "48".into(), "--view".into(), "illuminance".into(), "--out".into(), png.to_str().unwrap().into()];
+        args.extend(extra.map(String::from));
+        let (ok, err) = render(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(ok, "{err}");
+    }
+    let (pa, pb) = (tiny_skia::Pixmap::load_png(&a).unwrap(), tiny_skia::Pixmap::load_png(&b).unwrap());
+    let (mut darker, mut lighter) = (0, 0);
+    for (x, y) in pa.pixels().iter().zip(pb.pixels()) {
+        let (sx, sy) = (x.red() as i32 + x.green() as i32 + x.blue() as i32, y.red() as i32 + y.green() as i32 + y.blue() as i32);
+        darker += usize::from(sy * 2 < sx);
+        lighter += usize::from(sy > sx + 6);
+    }
+    assert!(darker > 64 && lighter == 0, "{darker} darker, {lighter} lighter pixels");
 }
 
 #[test]

@@ -131,7 +131,7 @@ fn adversarial_glossy_scene_has_no_nan() {
             assert!(e[i].is_finite() && e[i] >= 0.0 && sp[i].is_finite() && sp[i] >= 0.0, "camera {:?}: pixel {i}: E {} spec {}", cam.position, e[i], sp[i]);
         }
         lit += sp.iter().filter(|v| **v > 0.0).count();
-        let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Shaded, exposure: 0.02, lux_scale: 500.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap();
+        let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Shaded, exposure: 0.02, lux_scale: 500.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0, contours: false })).unwrap();
         assert_eq!(px.len(), 40 * 30 * 4);
     }
     assert!(lit > 0, "no specular pixel at all");

@@ -105,7 +105,7 @@ fn adversarial_scene_has_no_nan_inf_or_negative() {
             }
             assert!(e.iter().any(|v| *v > 0.0), "{}: all dark", m.name());
             for view in [View::Shaded, View::Illuminance, View::Luminance] {
-                let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view, exposure: 0.02, lux_scale: 500.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap();
+                let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view, exposure: 0.02, lux_scale: 500.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0, contours: false })).unwrap();
                 assert_eq!(px.len(), w * h * 4);
             }
             checked += e.len();
@@ -322,7 +322,7 @@ fn office_golden_image() {
     r.set_scene(&s).unwrap();
     r.set_method(Method::Cubature);
     r.accumulate(1).unwrap();
-    let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Shaded, exposure: s.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap();
+    let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Shaded, exposure: s.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0, contours: false })).unwrap();
     let img = tiny_skia::Pixmap::from_vec(px, tiny_skia::IntSize::from_wh(w, h).unwrap()).unwrap();
     let e = pollster::block_on(r.read_illuminance()).unwrap();
     let golden_pfm = golden.with_extension("pfm");
@@ -428,7 +428,7 @@ fn display_formats_agree() {
         r.accumulate(1).unwrap();
         let mut per_view = Vec::new();
         for view in [View::Shaded, View::Illuminance, View::Luminance] {
-            per_view.push(pollster::block_on(r.draw_to_rgba8(&DisplayParams { view, exposure: s.exposure as f32, lux_scale: 1000.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap());
+            per_view.push(pollster::block_on(r.draw_to_rgba8(&DisplayParams { view, exposure: s.exposure as f32, lux_scale: 1000.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0, contours: false })).unwrap());
         }
         images.push(per_view);
     }
@@ -593,7 +593,7 @@ fn luminance_view_is_the_false_colour_of_the_surface_luminance() {
             assert!(spec.iter().any(|v| *v > 0.0), "cubature+ltc shows the luminaires' reflections");
         }
         let scale = 50.0f32;
-        let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: scale, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap();
+        let px = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: scale, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0, contours: false })).unwrap();
         // (where a luminaire is seen, its own luminance: the next test)
         let seen = pollster::block_on(r.read_luminaire_luminance()).unwrap();
         let (mut worst, mut n) = (0i32, 0);
@@ -614,7 +614,7 @@ fn luminance_view_is_the_false_colour_of_the_surface_luminance() {
         // colour of 1 + log10(L/top)/5, and it spreads the surfaces over more colours than linear 0 … top·1000
         let (top, dec) = colormap::log_scale(true, scale);
         assert_eq!((top, dec), (50_000.0, 5.0));
-        let px_log = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: top, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: dec })).unwrap();
+        let px_log = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: top, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: dec, contours: false })).unwrap();
         let (mut worst_log, mut below, mut colours) = (0i32, 0, std::collections::BTreeSet::new());
         for i in 0..e.len() {
             if gp[i][3] < 0.0 || seen[i] >= 0.0 {
@@ -681,9 +681,9 @@ fn luminance_view_shows_each_luminaires_own_luminance() {
         s.camera.target = DVec3::new(3.0, 2.0, 2.8);
         r.set_camera(s.camera);
         r.accumulate(1).unwrap();
-        let img = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: scale, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 })).unwrap();
+        let img = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: scale, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0, contours: false })).unwrap();
         // and on the logarithmic scale, 5 decades up to 10⁶ cd/m²: the lit luminaire within it
-        let img_log = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: 1e6, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 5.0 })).unwrap();
+        let img_log = pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Luminance, exposure: 1.0, lux_scale: 1e6, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 5.0, contours: false })).unwrap();
         let ls = pollster::block_on(r.read_luminaire_luminance()).unwrap();
         let (gp, _) = pollster::block_on(r.read_gbuffer()).unwrap();
         let (mut both, mut mismatch, mut worst, mut worst_colour) = (0, 0, 0.0f64, 0i32);
@@ -730,4 +730,53 @@ fn luminance_view_shows_each_luminaires_own_luminance() {
         assert!(worst < 2e-3 && worst_colour <= 2, "camera {k}: {worst} {worst_colour}");
     }
     assert!(seen_lit > 0 && seen_dark > 0, "lit {seen_lit}, dark {seen_dark}: the cut-off is seen from both sides of it");
+}
+
+/// Contour lines (`DisplayParams::contours`): the illuminance view of the office drawn at a quarter
+/// of its false colour exactly where the CPU twin (`colormap::on_contour` over the read-back
+/// illuminance) puts a band change — tenths of the linear scale, the 1–2–5 steps of the logarithmic
+/// one —, the false colour elsewhere; without contours no pixel is darkened.
+#[test]
+fn contour_lines_where_the_cpu_twin_puts_them() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("public/scenes/office.json");
+    let s = Scene::load(&path).unwrap();
+    let mut r = renderer();
+    let (w, h) = (96usize, 72usize);
+    r.resize(w as u32, h as u32).unwrap();
+    r.set_scene(&s).unwrap();
+    r.set_method(Method::Cubature);
+    let (gp, _) = pollster::block_on(r.read_gbuffer_after(&mut |r| r.accumulate(1))).unwrap();
+    let e = pollster::block_on(r.read_illuminance()).unwrap();
+    let surface: Vec<bool> = gp.iter().map(|p| p[3] >= 0.0).collect();
+    for (top, decades) in [(500.0f32, 0.0f32), (1000.0, 3.0)] {
+        let draw = |contours: bool| {
+            pollster::block_on(r.draw_to_rgba8(&DisplayParams { view: View::Illuminance, exposure: 1.0, lux_scale: top, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: decades, contours })).unwrap()
+        };
+        let (plain, lined) = (draw(false), draw(true));
+        let (mut lines, mut mismatched, mut worst, mut n) = (0, 0, 0i32, 0);
+        for y in 0..h {
+            for x in 0..w {
+                let i = y * w + x;
+                if !surface[i] {
+                    continue;
+                }
+                n += 1;
+                let c = colormap::falsecolour(colormap::scale_position(e[i], top, decades));
+                let on = colormap::on_contour(&e, &surface, w, h, x, y, top, decades);
+                lines += usize::from(on);
+                let want = |k: usize, f: f32| ((c[k] * f) * 255.0).round() as i32;
+                let diff = |img: &[u8], f: f32| (0..3).map(|k| (img[4 * i + k] as i32 - want(k, f)).abs()).max().unwrap_or(0);
+                worst = worst.max(diff(&plain, 1.0));
+                let d = diff(&lined, if on { 0.25 } else { 1.0 });
+                // (a value on a band's edge may fall either side in the GPU's f32 and the CPU's)
+                if d > 2 {
+                    mismatched += 1;
+                }
+            }
+        }
+        eprintln!("scale {top} lx over {decades} decades: {lines} contour pixels of {n}, {mismatched} where the GPU decides otherwise; without contours worst {worst}/255");
+        assert!(worst <= 2, "{worst}");
+        assert!(lines > w && lines * 2 < n, "{lines} contour pixels of {n}");
+        assert!(mismatched * 100 <= lines, "{mismatched} of {lines}");
+    }
 }

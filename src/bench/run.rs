@@ -545,7 +545,7 @@ fn auto_tiers_images(cx: &mut Ctx, r: &mut Renderer, rooms: &[GpuRoom], (w0, h0)
         let surf: Vec<&[u32; 3]> = t.iter().zip(&gp).filter(|(_, g)| g[3] >= 0.0).map(|(t, _)| t).collect();
         let n = surf.len().max(1) as f64;
         let mean = |k: usize| surf.iter().map(|t| t[k] as f64).sum::<f64>() / n;
-        let p = crate::gpu::DisplayParams { view: crate::gpu::View::Tiers, exposure: room.scene.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 };
+        let p = crate::gpu::DisplayParams { view: crate::gpu::View::Tiers, exposure: room.scene.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0, contours: false };
         let img = pollster::block_on(r.draw_to_rgba8(&p))?;
         cx.tiers.push((m.label(), img, [mean(0), mean(1), mean(2)]));
     }

@@ -1,5 +1,5 @@
 //! `polylight render SCENE.json --method M --width W --height H --out OUT.png [--raw OUT.pfm]
-//! [--view shaded|illuminance|luminance|difference|tiers] [--scale linear|log] [--frames N]` (issue 4, item 3): the scene rendered
+//! [--view shaded|illuminance|luminance|difference|tiers] [--scale linear|log] [--contours] [--frames N]` (issue 4, item 3): the scene rendered
 //! headless on the GPU (lavapipe without one); the adapter is printed to stderr. `tiers` (with `auto`,
 //! `auto:T` or `auto+ltc`) shows which method `auto` took where (src/gpu/mod.rs, `View::Tiers`) and
 //! prints the counts per pixel.
@@ -7,7 +7,9 @@
 //! `--scale log` draws the illuminance and luminance views on a logarithmic false-colour scale
 //! (`colormap::log_scale`: the illuminance view's linear top over 3 decades, the luminance view's
 //! 1000 × its linear top over 5, so that the luminaires seen show on it too); the scale bar is
-//! labelled at each decade.
+//! labelled at each decade. `--contours` draws contour lines in those views (isolux lines in the
+//! illuminance view): at each tenth of the linear scale, at the 1–2–5 steps of the logarithmic one
+//! (`colormap::contour_level`).
 //!
 //! `--raw` writes the per-pixel illuminance in lux of the visible surface (direct light, before
 //! exposure) as a single-channel little-endian PFM: header `Pf\nW H\n-1.0\n`, then W·H f32, rows
@@ -19,7 +21,7 @@ use crate::shading::Method;
 use std::path::{Path, PathBuf};
 use tiny_skia::{Color, IntSize, Paint, Pixmap, Rect, Transform};
 
-const USAGE: &str = "usage: polylight render SCENE.json [--method M] [--width W] [--height H] --out OUT.png [--raw OUT.pfm] [--view shaded|illuminance|luminance|difference|tiers] [--scale linear|log] [--frames N]";
+const USAGE: &str = "usage: polylight render SCENE.json [--method M] [--width W] [--height H] --out OUT.png [--raw OUT.pfm] [--view shaded|illuminance|luminance|difference|tiers] [--scale linear|log] [--contours] [--frames N]";
 
 struct Args {
     scene: PathBuf,
@@ -31,12 +33,14 @@ struct Args {
     view: View,
     /// `--scale log`.
     log: bool,
+    /// `--contours`.
+    contours: bool,
     frames: Option<u32>,
 }
 
 fn parse_args(args: &[String]) -> Result<Args, String> {
     let mut scene = None;
-    let mut a = Args { scene: PathBuf::new(), method: None, width: 640, height: 480, out: PathBuf::new(), raw: None, view: View::Shaded, log: false, frames: None };
+    let mut a = Args { scene: PathBuf::new(), method: None, width: 640, height: 480, out: PathBuf::new(), raw: None, view: View::Shaded, log: false, contours: false, frames: None };
     let mut out = None;
     let mut i = 0;
     while i < args.len() {
@@ -55,6 +59,7 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
             "--out" => out = Some(PathBuf::from(val()?)),
             "--raw" => a.raw = Some(PathBuf::from(val()?)),
             "--view" => a.view = View::parse(val()?).map_err(|e| format!("--view: {e}"))?,
+            "--contours" => a.contours = true,
             "--scale" => {
                 a.log = match val()?.as_str() {
                     "linear" => false,
@@ -81,6 +86,9 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
     a.out = out.ok_or_else(|| format!("missing --out OUT.png\n{USAGE}"))?;
     if a.log && !matches!(a.view, View::Illuminance | View::Luminance) {
         return Err(format!("--scale log applies to the illuminance and luminance views (the view is {})", a.view.name()));
+    }
+    if a.contours && !matches!(a.view, View::Illuminance | View::Luminance) {
+        return Err(format!("--contours applies to the illuminance and luminance views (the view is {})", a.view.name()));
     }
     Ok(a)
 }
@@ -124,7 +132,7 @@ fn run_inner(args: &[String]) -> Result<(), String> {
     if let Some(raw) = &a.raw {
         write_pfm(raw, a.width, a.height, &e)?;
     }
-    let mut params = DisplayParams { view: a.view, exposure: scene.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0 };
+    let mut params = DisplayParams { view: a.view, exposure: scene.exposure as f32, lux_scale: 1.0, diff_scale: 0.1, diff_floor_lux: 1.0, log_decades: 0.0, contours: false };
     let mut bar: Option<(f64, bool)> = None;
     // the unit on the scale bar's left label
     let mut unit = "LX";
@@ -194,6 +202,7 @@ fn run_inner(args: &[String]) -> Result<(), String> {
         bar = Some((params.lux_scale as f64, false));
     }
     let decades = params.log_decades;
+    params.contours = a.contours;
     if matches!(a.view, View::Illuminance | View::Luminance) {
         let top = params.lux_scale as f64;
         let u = if a.view == View::Luminance { "cd/m2" } else { "lx" };

@@ -45,6 +45,40 @@ pub fn scale_position(v: f32, top: f32, decades: f32) -> f32 {
     v / top
 }
 
+/// The band below the logarithmic scale's bottom ([`contour_level`]).
+pub const LEVEL_BELOW: i32 = -1_000_000;
+
+/// The contour band of v on a scale with top `top` over `decades` (0: linear), as `contour_level`
+/// in display.wgsl: linear, tenths of the top (⌊10·v/top⌋, 10 from the top on); logarithmic, the
+/// 1–2–5 steps (3k, 3k + 1, 3k + 2 for v in [1, 2), [2, 5), [5, 10) × 10^k), the top's band above
+/// the top and [`LEVEL_BELOW`] below the bottom, top/10^decades. Contour lines are drawn where the
+/// band changes between neighbouring pixels ([`on_contour`]), so the lines mark the values
+/// 100, 200, … lx of a 1000 lx scale, or 1, 2, 5, 10, 20, … on a logarithmic one.
+pub fn contour_level(v: f32, top: f32, decades: f32) -> i32 {
+    let top = top.max(1e-30);
+    if decades > 0.0 {
+        let bottom = top * (-decades * std::f32::consts::LOG2_10).exp2();
+        if !(v >= bottom) {
+            return LEVEL_BELOW;
+        }
+        let l = v.min(top).log2() * std::f32::consts::LOG10_2;
+        let k = l.floor();
+        let f = l - k;
+        return k as i32 * 3 + if f >= 0.69897 { 2 } else if f >= 0.30103 { 1 } else { 0 };
+    }
+    (10.0 * (v.max(0.0) / top).min(1.0)).floor() as i32
+}
+
+/// Whether pixel (x, y) of a w × h picture lies on a contour line (display.wgsl's `on_contour`):
+/// its band ([`contour_level`]) differs from that of its right or lower neighbour where that one is
+/// a surface (`surface`). `values` and `surface` are row-major, w × h.
+#[allow(clippy::too_many_arguments)]
+pub fn on_contour(values: &[f32], surface: &[bool], w: usize, h: usize, x: usize, y: usize, top: f32, decades: f32) -> bool {
+    let i = y * w + x;
+    let lv = contour_level(values[i], top, decades);
+    (x + 1 < w && surface[i + 1] && contour_level(values[i + 1], top, decades) != lv) || (y + 1 < h && surface[i + w] && contour_level(values[i + w], top, decades) != lv)
+}
+
 /// Colour of a signed relative difference s ∈ [−1, 1] (clamped): black at 0, red > 0, blue < 0.
 pub fn difference(s: f32) -> [f32; 3] {
     let s = s.clamp(-1.0, 1.0);
@@ -88,5 +122,27 @@ mod tests {
         // the views' log scales: lux keeps its top over 3 decades; cd/m² goes 1000 × above over 5
         assert_eq!(log_scale(false, 500.0), (500.0, 3.0));
         assert_eq!(log_scale(true, 200.0), (200_000.0, 5.0));
+    }
+
+    /// Contour bands: tenths of a linear scale; the 1–2–5 steps of a logarithmic one, one band
+    /// below its bottom and none above its top.
+    #[test]
+    fn contour_levels() {
+        assert_eq!([0.0f32, 99.0, 100.5, 950.0, 1000.0, 5000.0].map(|v| contour_level(v, 1000.0, 0.0)), [0, 0, 1, 9, 10, 10]);
+        assert_eq!(contour_level(-3.0, 1000.0, 0.0), 0);
+        let lv = [1.5f32, 2.5, 6.0, 15.0, 30.0, 70.0, 150.0].map(|v| contour_level(v, 1000.0, 3.0));
+        assert_eq!(lv, [0, 1, 2, 3, 4, 5, 6]);
+        assert_eq!(contour_level(0.5, 1000.0, 3.0), LEVEL_BELOW);
+        assert_eq!(contour_level(0.0, 1000.0, 3.0), LEVEL_BELOW);
+        assert_eq!(contour_level(f32::NAN, 1000.0, 3.0), LEVEL_BELOW);
+        assert_eq!(contour_level(5e4, 1000.0, 3.0), contour_level(1000.0, 1000.0, 3.0));
+        // a ramp 0 … 1000 over 101 pixels crosses 100, 200, …, 900 and reaches 1000: ten lines
+        let v: Vec<f32> = (0..101).map(|i| 10.0 * i as f32).collect();
+        let surf = vec![true; 101];
+        let lines = (0..101).filter(|&x| on_contour(&v, &surf, 101, 1, x, 0, 1000.0, 0.0)).count();
+        assert_eq!(lines, 10);
+        // a neighbour that is no surface draws no line
+        let surf2: Vec<bool> = (0..101).map(|x| x != 10).collect();
+        assert!(on_contour(&v, &surf, 101, 1, 9, 0, 1000.0, 0.0) && !on_contour(&v, &surf2, 101, 1, 9, 0, 1000.0, 0.0));
     }
 }

@@ -134,7 +134,7 @@ struct DisplayU {
     size: [u32; 4],
     a: [f32; 4],
     b: [f32; 4],
-    _pad: [f32; 4],
+    c: [f32; 4],
 }
 
 /// Display settings of one draw.
@@ -152,6 +152,9 @@ pub struct DisplayParams {
     /// The illuminance and luminance views' scale: 0 linear (0 to `lux_scale`), d > 0 logarithmic
     /// over d decades (`lux_scale`/10^d to `lux_scale`; colormap::scale_position).
     pub log_decades: f32,
+    /// Contour lines in the illuminance and luminance views (colormap::contour_level: tenths of the
+    /// linear scale, the 1–2–5 steps of the logarithmic one).
+    pub contours: bool,
 }
 
 /// The rectangle test of `shading::mc` (in f64, before the vertices are rounded to f32).
@@ -1194,7 +1197,7 @@ impl Renderer {
             size: [self.width, self.height, mode, self.target_format.is_srgb() as u32],
             a: [p.exposure, inv(self.frames), inv(self.ref_frames), p.lux_scale],
             b: [p.diff_scale, p.diff_floor_lux, split_px.max(0.0), p.log_decades.max(0.0)],
-            _pad: [0.0; 4],
+            c: [f32::from(u8::from(p.contours)), 0.0, 0.0, 0.0],
         };
         self.queue.write_buffer(&self.disp_buf, 0, bytemuck::bytes_of(&du));
         // the camera and luminaire count of the luminaire markers (shaded view)

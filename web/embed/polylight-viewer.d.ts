@@ -48,6 +48,8 @@ export declare class PolylightViewer extends HTMLElement {
   view: string;
   /** The illuminance and luminance views' false-colour scale: "linear" (default) | "log" (3 decades of lux; 5 of cd/m², the surfaces and the luminaires seen). */
   scale: string;
+  /** Contour lines in the illuminance and luminance views (boolean attribute `contours`): every tenth of the linear scale, at 1, 2, 5 × 10ⁿ on the log one. */
+  contours: boolean;
   /** A `polylight shade` method name; default "auto" (→ "cubature" where the wasm has no "auto"). */
   method: string;
   /** "YAW PITCH DISTANCE", e.g. "-35deg 20deg 4m"; parts may be "auto". */

@@ -200,6 +200,13 @@ export function falseColourLabels(view: 'illuminance' | 'luminance', range: Arra
   return `${vals.join(' · ')} ${unit}${suffix}`;
 }
 
+/** What the contour lines of a false-colour view mark (App.falseColourRange's range): "lines every 100 lx", or on the log scale "lines at 1, 2, 5 × 10ⁿ". */
+export function contourNote(view: 'illuminance' | 'luminance', range: ArrayLike<number>): string {
+  const decades = Number(range[2] ?? 0);
+  if (decades > 0 && Number(range[0]) > 0) return 'lines at 1, 2, 5 × 10ⁿ';
+  return `lines every ${(view === 'luminance' ? formatLuminance : formatLux)(Number(range[1]) / 10)}`;
+}
+
 /** The current method's illuminance error against the reference over the frame (App.frameError). */
 export interface FrameError { nrmse: number; mean_rel: number; max_rel: number; lit: number; frames: number; reference_frames: number }
 

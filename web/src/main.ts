@@ -2,7 +2,7 @@
 // No light is computed here; see src/web.rs for the API and docs/conventions.md for the frame.
 import init, { App, colormapStops } from '../../public/pkg/polylight.js';
 import {
-  isPhotometryFile, isSceneFile, isGlossyMethod, splitMethod, joinMethod, methodParam, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux, formatLuminance, falseColourLabels,
+  isPhotometryFile, isSceneFile, isGlossyMethod, splitMethod, joinMethod, methodParam, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux, formatLuminance, falseColourLabels, contourNote,
   sceneToHash, sceneFromHash, polarPath, uniqueName, clamp, levelSize, levelWithPixels, levelWithin, nextLevel, dropPositions,
   formatFrameError, EditHistory, withViewOf, sceneSummary, duplicateSpot, nudgeDelta, snapTo, type FrameError, type Orbit,
 } from './logic.ts';
@@ -719,6 +719,11 @@ function wireControls(): void {
     showLegend();
     dirty = true;
   });
+  $<HTMLInputElement>('contours').addEventListener('change', (e) => {
+    app!.setContours((e.target as HTMLInputElement).checked);
+    showLegend();
+    dirty = true;
+  });
   $<HTMLInputElement>('plan').addEventListener('change', (e) => {
     plan = (e.target as HTMLInputElement).checked;
     applyCamera();
@@ -1291,7 +1296,9 @@ function showLegend(): void {
     // the scale the display pass uses (linear, or logarithmic with #log-scale): lux, or the
     // luminance towards the camera of the surfaces (ρE/π + the glossy methods' specular term) and
     // of the luminaires seen (their I/(A·|cos θ|)), white above the top
-    labels.textContent = falseColourLabels(view, app.falseColourRange(), view === 'luminance' ? 'surfaces and luminaires' : '');
+    const range = app.falseColourRange();
+    const notes = [view === 'luminance' ? 'surfaces and luminaires' : '', app.contours() ? contourNote(view, range) : ''];
+    labels.textContent = falseColourLabels(view, range, notes.filter((n) => n).join('; '));
   } else {
     bar.style.background = 'linear-gradient(to right, rgb(0,89,255), rgb(0,0,0), rgb(255,64,0))';
     labels.textContent = `−${(diffScale * 100).toFixed(0)} % · 0 · +${(diffScale * 100).toFixed(0)} %  (method − reference) / reference`;
@@ -1335,6 +1342,7 @@ async function recover(): Promise<void> {
     fresh.setScene(json);
     fresh.setView(view);
     fresh.setLogScale($<HTMLInputElement>('log-scale').checked);
+    fresh.setContours($<HTMLInputElement>('contours').checked);
     fresh.resize(canvas.width, canvas.height);
     app = fresh;
     dirty = true;

@@ -244,6 +244,13 @@ export function parseScale(v: string | null): 'linear' | 'log' {
   throw new Error(`scale="${v}": expected linear or log`);
 }
 
+/** A boolean attribute (`contours`): present is on — `""`, `contours`, `true`, `on` —, absent or `false`/`off` is off. */
+export function parseFlag(v: string | null): boolean {
+  if (v === null) return false;
+  const s = v.trim().toLowerCase();
+  return s !== 'false' && s !== 'off' && s !== '0';
+}
+
 /** `interaction`: orbit (default) | none; also on/off, true/false. */
 /** `loading`: lazy (default) or eager. */
 export function parseLoading(v: string | null): 'lazy' | 'eager' {

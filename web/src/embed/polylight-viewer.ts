@@ -9,7 +9,7 @@ import {
 } from './runtime.ts';
 import {
   ROOMS, isPreset, roomFromScene, parseNumberAttr, parseCountAttr, parseAngleAttr, angleDeg, parseSpacing, layout, mountingZ, parseOrbit,
-  resolveOrbit, cameraFor, autoExposure, parseView, parseScale, parseInteraction, parseLoading, formatOrbit, maxInside, type Room, type Vec3,
+  resolveOrbit, cameraFor, autoExposure, parseView, parseScale, parseFlag, parseInteraction, parseLoading, formatOrbit, maxInside, type Room, type Vec3,
 } from './logic.ts';
 import { CSS } from './style.ts';
 
@@ -31,7 +31,7 @@ export interface PolylightChangeDetail { source: 'attribute' | 'interaction'; ca
 
 const ATTRS = [
   'src', 'room', 'mounting-height', 'spacing', 'rows', 'cols', 'view', 'method', 'camera-orbit', 'poster',
-  'loading', 'interaction', 'rotation', 'tilt', 'scale',
+  'loading', 'interaction', 'rotation', 'tilt', 'scale', 'contours',
 ] as const;
 
 let sheet: CSSStyleSheet | null = null;
@@ -180,6 +180,9 @@ export class PolylightViewer extends HTMLElement implements Drawable {
   /** The illuminance and luminance views' false-colour scale: "linear" (default) or "log". */
   get scale(): string { return this.getAttribute('scale') ?? 'linear'; }
   set scale(v: string) { this.setAttribute('scale', v); }
+  /** Contour lines in the illuminance and luminance views (a boolean attribute; `contours="false"` is off). */
+  get contours(): boolean { return parseFlag(this.getAttribute('contours')); }
+  set contours(v: boolean) { if (v) this.setAttribute('contours', ''); else this.removeAttribute('contours'); }
   get method(): string { return this.getAttribute('method') ?? 'auto'; }
   set method(v: string) { this.setAttribute('method', v); }
   get cameraOrbit(): string { return this.getAttribute('camera-orbit') ?? ''; }
@@ -434,6 +437,7 @@ export class PolylightViewer extends HTMLElement implements Drawable {
       app.setScene(JSON.stringify(scene));
       app.setView(view === 'illuminance' || view === 'luminance' ? view : 'shaded');
       app.setLogScale(scale === 'log');
+      app.setContours(this.contours);
       this._method = method;
     } catch (e) {
       this.showError('attribute', errText(e));

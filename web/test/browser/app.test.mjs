@@ -349,7 +349,23 @@ test('the luminance view: surface luminance (cd/m²) in false colour, its legend
   const lx = await page.evaluate(() => [window.polylight.app().luxScale(), ...window.polylight.app().falseColourRange()]);
   assert.ok(lx[3] === 3 && lx[2] === lx[0] && Math.abs(lx[1] - lx[0] / 1000) <= 1e-6 * lx[0], `illuminance range ${lx}`);
   assert.match(await page.locator('#legend-labels').textContent(), / lx \(log\)$/);
-  assert.ok(meanAbsDiff(illum, await canvasPixels(page)) > 0.01, 'the log illuminance view looks like the linear one');
+  const illumLog = await canvasPixels(page);
+  assert.ok(meanAbsDiff(illum, illumLog) > 0.01, 'the log illuminance view looks like the linear one');
+  // contour lines (#contours): the legend says where; some pixels darker, none lighter
+  await page.check('#contours');
+  await settle(page);
+  assert.match(await page.locator('#legend-labels').textContent(), / lx \(log; lines at 1, 2, 5 × 10ⁿ\)$/);
+  const lined = await canvasPixels(page);
+  let darker = 0;
+  let lighter = 0;
+  for (let k = 0; k < lined.rgba.length; k += 4) {
+    const a = illumLog.rgba[k] + illumLog.rgba[k + 1] + illumLog.rgba[k + 2];
+    const b = lined.rgba[k] + lined.rgba[k + 1] + lined.rgba[k + 2];
+    if (2 * b < a) darker++;
+    if (b > a + 6) lighter++;
+  }
+  assert.ok(darker > 100 && lighter === 0, `contours: ${darker} darker, ${lighter} lighter pixels`);
+  await page.uncheck('#contours');
   await page.uncheck('#log-scale');
   await page.selectOption('#view', 'luminance');
   await settle(page);

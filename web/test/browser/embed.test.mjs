@@ -226,7 +226,11 @@ test('attributes change the view, reflect to properties and fire change events',
   assert.equal(await page.getAttribute('#v', 'scale'), 'log');
   assert.ok(meanAbsDiff(lum, logged) > 0.5, 'the log scale looks like the linear one');
   assert.match(await page.evaluate(() => document.getElementById('v').shadowRoot.querySelector('[part=legend]').textContent), /^[1-9][\d.]* cd\/m²[\d ]+cd\/m²$/);
-  await step(() => document.getElementById('v').removeAttribute('scale'));
+  // contours (a boolean attribute): contour lines over it
+  const lined = await step(() => { document.getElementById('v').contours = true; });
+  assert.equal(await page.getAttribute('#v', 'contours'), '');
+  assert.ok(meanAbsDiff(logged, lined) > 0.05, 'contours drew no lines');
+  await step(() => { const v = document.getElementById('v'); v.removeAttribute('scale'); v.contours = false; });
   // property → attribute
   await step(() => { const v = document.getElementById('v'); v.view = 'shaded'; v.cols = 3; });
   assert.equal(await page.getAttribute('#v', 'cols'), '3');

@@ -3,7 +3,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   ROOMS, isPreset, roomFromScene, parseNumberAttr, parseCountAttr, parseAngleAttr, parseSpacing, layout, mountingZ, parseOrbit,
-  formatOrbit, maxInside, resolveOrbit, cameraFor, autoExposure, parseView, parseScale, parseInteraction, parseLoading, type Vec3,
+  formatOrbit, maxInside, resolveOrbit, cameraFor, autoExposure, parseView, parseScale, parseFlag, parseInteraction, parseLoading, type Vec3,
 } from '../../src/embed/logic.ts';
 
 test('room presets: office, corridor, shop; boxes inside the room', () => {
@@ -130,6 +130,11 @@ test('view and interaction attributes', () => {
   assert.equal(parseScale(null), 'linear');
   assert.equal(parseScale(' LOG '), 'log');
   assert.throws(() => parseScale('ln'), /scale="ln": expected linear or log/);
+  assert.equal(parseFlag(null), false);
+  assert.equal(parseFlag(''), true);
+  assert.equal(parseFlag('contours'), true);
+  assert.equal(parseFlag(' False '), false);
+  assert.equal(parseFlag('off'), false);
   assert.throws(() => parseLoading('bogus'), /loading="bogus": expected lazy or eager/);
   assert.equal(parseInteraction('OFF'), false);
   assert.throws(() => parseInteraction('maybe'), /interaction/);

@@ -4,7 +4,7 @@ import {
   isPhotometryFile, isSceneFile, orbitCamera, orbitDrag, orbitZoom, planCamera, arrayPositions, formatLux, formatLuminance,
   sceneToHash, sceneFromHash, polarPath, uniqueName, wrapDeg, isGlossyMethod, dropPositions, duplicateSpot, nudgeDelta, snapTo,
   formatPercent, formatFrameError, splitMethod, joinMethod, methodParam, EditHistory, editKey, withViewOf, sceneSummary,
-  formatScaleValue, falseColourLabels,
+  formatScaleValue, falseColourLabels, contourNote,
 } from '../../src/logic.ts';
 
 test('relative errors read as percentages', () => {
@@ -145,6 +145,9 @@ test('false-colour legends: 0 · half · top on the linear scale, one label a de
   assert.equal(formatScaleValue(2000000), '2 000 000');
   assert.equal(formatScaleValue(0), '0');
   assert.equal(formatScaleValue(NaN), '0');
+  assert.equal(contourNote('illuminance', [0, 1000, 0]), 'lines every 100 lx');
+  assert.equal(contourNote('luminance', [0, 200, 0]), 'lines every 20.0 cd/m²');
+  assert.equal(contourNote('illuminance', [1, 1000, 3]), 'lines at 1, 2, 5 × 10ⁿ');
 });
 
 test('scene hash round trip, including non-ASCII', () => {
