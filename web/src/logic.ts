@@ -204,7 +204,7 @@ export function falseColourLabels(view: 'illuminance' | 'luminance', range: Arra
 export function contourNote(view: 'illuminance' | 'luminance', range: ArrayLike<number>): string {
   const decades = Number(range[2] ?? 0);
   if (decades > 0 && Number(range[0]) > 0) return 'lines at 1, 2, 5 × 10ⁿ';
-  return `lines every ${(view === 'luminance' ? formatLuminance : formatLux)(Number(range[1]) / 10)}`;
+  return `lines every ${formatScaleValue(Number(range[1]) / 10)} ${view === 'luminance' ? 'cd/m²' : 'lx'}`;
 }
 
 /** The current method's illuminance error against the reference over the frame (App.frameError). */

@@ -146,7 +146,8 @@ test('false-colour legends: 0 · half · top on the linear scale, one label a de
   assert.equal(formatScaleValue(0), '0');
   assert.equal(formatScaleValue(NaN), '0');
   assert.equal(contourNote('illuminance', [0, 1000, 0]), 'lines every 100 lx');
-  assert.equal(contourNote('luminance', [0, 200, 0]), 'lines every 20.0 cd/m²');
+  assert.equal(contourNote('luminance', [0, 200, 0]), 'lines every 20 cd/m²');
+  assert.equal(contourNote('illuminance', [0, 500, 0]), 'lines every 50 lx');
   assert.equal(contourNote('illuminance', [1, 1000, 3]), 'lines at 1, 2, 5 × 10ⁿ');
 });
 
