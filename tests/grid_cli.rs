@@ -113,3 +113,59 @@ fn grid_warns_of_a_luminaire_outside_the_room() {
     let w: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert!(w["e_avg_lx"].as_f64().unwrap() > 0.0, "{w}");
 }
+
+/// `--png`: the isolux plan of the same grid. The room's pixels at the grid points show the false
+/// colour of the CSV's lux (falsecolour(E / top), the scale stderr names) wherever no line, label or
+/// outline covers them; the isolux lines are drawn (black pixels in the room); `--png-width` sets
+/// the width; bad widths are one error.
+#[test]
+fn grid_png_is_the_isolux_plan_of_the_csv() {
+    let dir = std::env::temp_dir().join(format!("polylight-grid-png-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, png) = (dir.join("wp.csv"), dir.join("plan.png"));
+    let out = Command::new(bin())
+        .arg("grid")
+        .args([&office(), "--method", "cubature", "--spacing", "0.5", "--csv", csv.to_str().unwrap(), "--png", png.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "{err}");
+    let line = err.lines().find(|l| l.starts_with("wrote ")).unwrap_or_else(|| panic!("no 'wrote' line: {err}"));
+    let after = |key: &str| -> Vec<f64> {
+        let rest = line.split(key).nth(1).unwrap_or_else(|| panic!("{key} in {line}"));
+        rest.split(|c: char| c.is_whitespace() || c == ',' || c == '(' || c == ')').filter_map(|s| s.parse().ok()).take(2).collect()
+    };
+    let px_per_m = after("): ")[0];
+    let corner = after("at pixel (");
+    let top = after("colour scale 0 to ")[0];
+    assert!(line.contains("isolux lines at ") && !line.ends_with("at none lx"), "{line}");
+    let img = tiny_skia::Pixmap::load_png(&png).unwrap();
+    assert_eq!(img.width(), 800);
+    assert!((px_per_m - (800.0 - 32.0) / 6.0).abs() < 1e-9, "{line}");
+    let rows: Vec<Vec<f64>> = std::fs::read_to_string(&csv).unwrap().lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    let (mut same, mut n) = (0, 0);
+    for r in &rows {
+        let (px, py) = ((corner[0] + r[0] * px_per_m).floor() as u32, (corner[1] - r[1] * px_per_m).floor() as u32);
+        let p = img.pixel(px, py).unwrap();
+        let c = polylight::gpu::colormap::falsecolour((r[3] / top) as f32);
+        let d = [p.red(), p.green(), p.blue()].iter().zip(c).map(|(g, w)| (*g as i32 - (w * 255.0).round() as i32).abs()).max().unwrap();
+        same += usize::from(d <= 3);
+        n += 1;
+    }
+    assert!(same * 10 >= n * 8, "{same} of {n} grid points show their false colour");
+    let dark = img.pixels().iter().filter(|p| p.red() < 40 && p.green() < 40 && p.blue() < 40).count();
+    assert!(dark > 500, "{dark} black pixels: no isolux lines?");
+    let small = dir.join("small.png");
+    let out = Command::new(bin()).arg("grid").args([&office(), "--png", small.to_str().unwrap(), "--png-width", "300", "--spacing", "0.5"]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(tiny_skia::Pixmap::load_png(&small).unwrap().width(), 300);
+    for (args, want) in [
+        (vec!["--png", small.to_str().unwrap(), "--png-width", "100"], "--png-width: expected an integer in 200..=8192, got '100'"),
+        (vec!["--png-width", "400"], "--png-width: give --png OUT.png too"),
+        (vec!["--png", "/nonexistent/dir/plan.png", "--spacing", "1"], "/nonexistent/dir/plan.png: cannot write"),
+    ] {
+        let out = Command::new(bin()).arg("grid").arg(office()).args(&args).output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!out.status.success() && err.contains(want), "{args:?}: {err}");
+    }
+}

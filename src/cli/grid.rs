@@ -1,6 +1,7 @@
-//! `polylight grid SCENE.json [--method M] [--height H] [--spacing S] [--csv OUT]` (issue 5, item 2):
-//! the work plane as lighting designers check a room (EN 12464-1 style). Prints
-//! `{"e_avg_lx", "e_min_lx", "e_max_lx", "u0", "points"}` and writes a CSV `x_m,y_m,z_m,illuminance_lx`.
+//! `polylight grid SCENE.json [--method M] [--height H] [--spacing S] [--csv OUT] [--png OUT.png [--png-width W]]`
+//! (issue 5, item 2): the work plane as lighting designers check a room (EN 12464-1 style). Prints
+//! `{"e_avg_lx", "e_min_lx", "e_max_lx", "u0", "points"}` and writes a CSV `x_m,y_m,z_m,illuminance_lx`;
+//! `--png` the isolux plan of the same points (src/cli/plan.rs), W pixels wide (default 800).
 //!
 //! Grid: at height H (default 0.75 m) over the whole room floor, points at most S apart (default
 //! 0.25 m) with the outer ones half a spacing from the walls, as EN 12464-1 lays out its grids (the
@@ -220,7 +221,7 @@ fn summarise(points: Vec<(DVec3, f64)>, nx: usize, ny: usize) -> WorkPlane {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
-const USAGE: &str = "usage: polylight grid SCENE.json [--method M] [--height H] [--spacing S] [--csv OUT]";
+const USAGE: &str = "usage: polylight grid SCENE.json [--method M] [--height H] [--spacing S] [--csv OUT] [--png OUT.png [--png-width W]]";
 
 /// Runs the subcommand; returns the process exit code.
 #[cfg(not(target_arch = "wasm32"))]
@@ -242,6 +243,7 @@ pub fn run(args: &[String]) -> u8 {
 fn run_inner(args: &[String]) -> Result<(), String> {
     let mut scene_path = None;
     let (mut method, mut height, mut spacing, mut csv) = (None, DEFAULT_HEIGHT_M, DEFAULT_SPACING_M, None);
+    let (mut png, mut png_width): (Option<String>, Option<u32>) = (None, None);
     let mut i = 0;
     while i < args.len() {
         let flag = args[i].as_str();
@@ -257,6 +259,11 @@ fn run_inner(args: &[String]) -> Result<(), String> {
             "--height" => height = num(val()?)?,
             "--spacing" => spacing = num(val()?)?,
             "--csv" => csv = Some(val()?),
+            "--png" => png = Some(val()?),
+            "--png-width" => {
+                let v = val()?;
+                png_width = Some(v.parse().ok().filter(|n| (200..=8192).contains(n)).ok_or_else(|| format!("--png-width: expected an integer in 200..=8192, got '{v}'"))?);
+            }
             "-h" | "--help" => return Err(USAGE.into()),
             s if s.starts_with("--") => return Err(format!("unknown option '{s}'\n{USAGE}")),
             s => {
@@ -269,11 +276,32 @@ fn run_inner(args: &[String]) -> Result<(), String> {
         i += 1;
     }
     let scene_path = scene_path.ok_or_else(|| format!("missing SCENE.json\n{USAGE}"))?;
+    if png_width.is_some() && png.is_none() {
+        return Err("--png-width: give --png OUT.png too".into());
+    }
     let scene = Scene::load(std::path::Path::new(&scene_path))?;
     crate::cli::print_placement_warnings(&scene);
-    let wp = compute(&scene, method.unwrap_or(scene.method), height, spacing)?;
+    let method = method.unwrap_or(scene.method);
+    let wp = compute(&scene, method, height, spacing)?;
     if let Some(out) = csv {
         std::fs::write(&out, wp.csv()).map_err(|e| format!("{out}: cannot write: {e}"))?;
+    }
+    if let Some(out) = png {
+        let heading = format!("WORK PLANE AT {} M, {}", fmt_num(height), method.label());
+        let plan = crate::cli::plan::draw(&scene, &wp, &heading, png_width.unwrap_or(crate::cli::plan::DEFAULT_WIDTH))?;
+        plan.pixmap.save_png(&out).map_err(|e| format!("{out}: cannot write: {e}"))?;
+        let f = plan.frame;
+        let levels: Vec<String> = plan.levels.iter().map(|l| crate::cli::render::significant(*l)).collect();
+        eprintln!(
+            "wrote {out} ({}x{}): {} px/m, the room's corner (0, 0) at pixel ({}, {}), colour scale 0 to {} lx, isolux lines at {} lx",
+            plan.pixmap.width(),
+            plan.pixmap.height(),
+            fmt_num(f.px_per_m),
+            fmt_num(f.x0),
+            fmt_num(f.y0),
+            crate::cli::render::significant(plan.top_lx),
+            if levels.is_empty() { "none".to_string() } else { levels.join(", ") }
+        );
     }
     if !crate::cli::print_out(&format!("{}\n", wp.summary_json())) {
         return Err("stdout: cannot write the summary".into());

@@ -7,6 +7,8 @@ pub mod shade;
 pub mod render;
 pub mod grid;
 #[cfg(not(target_arch = "wasm32"))]
+pub mod plan;
+#[cfg(not(target_arch = "wasm32"))]
 pub mod bench;
 
 /// Writes `text` to stdout and flushes it. A closed pipe (`polylight info F | head -c 10`) or a full

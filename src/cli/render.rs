@@ -282,7 +282,7 @@ pub fn read_pfm(bytes: &[u8]) -> Result<(u32, u32, Vec<f32>), String> {
 /// A colour scale with labels in the bottom-right corner: 0 … `scale` in `unit` (lux, cd/m²), with
 /// `decades` > 0 logarithmic from scale/10^decades to `scale`, labelled at each decade; or
 /// −scale … +scale as a relative difference in percent.
-fn draw_scale_bar(pm: &mut Pixmap, scale: f64, signed: bool, decades: f32, unit: &str) {
+pub(crate) fn draw_scale_bar(pm: &mut Pixmap, scale: f64, signed: bool, decades: f32, unit: &str) {
     let (w, h) = (pm.width() as f32, pm.height() as f32);
     let text_scale = if w >= 480.0 { 2 } else { 1 };
     let bw = (w * 0.4).max(40.0).min(w - 8.0);

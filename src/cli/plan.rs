@@ -1,0 +1,240 @@
+//! The work plane's isolux plan (`polylight grid SCENE.json --png OUT.png [--png-width W]`): the
+//! room seen from above, x to the right and y up (docs/conventions.md: world Z-up), the grid's
+//! illuminance in false colour (0 to a nice top ≥ Emax, `colormap::falsecolour`, interpolated
+//! bilinearly between the grid points and held constant beyond the outer ones), the isolux lines of
+//! the page (`grid::isolux` over the same points, `grid::isolux_levels(Emin, Emax, 6)`) in black,
+//! each labelled with its lux once, the boxes (desks, cabinets) as grey outlines, each luminaire's
+//! luminous polygon projected straight down as a white outline with its index, and a title with
+//! the plane's height, the method, Eavg, Emin, Emax and U0 — the picture a lighting report shows
+//! beside the numbers.
+use crate::cli::grid::{WorkPlane, isolux, isolux_levels};
+use crate::gpu::colormap;
+use crate::raster::font;
+use crate::scene::Scene;
+use tiny_skia::{Color, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
+
+/// Width of the image when `--png-width` is not given, pixels.
+pub const DEFAULT_WIDTH: u32 = 800;
+/// Margin around the plan, pixels.
+const MARGIN: f32 = 16.0;
+/// The tallest plan, pixels: a long room is drawn smaller instead.
+pub const MAX_HEIGHT: u32 = 4096;
+/// Isolux lines, as on the page.
+pub const LINES: usize = 6;
+
+/// Where the room lies in the image: pixel (x, y) of world (wx, wy) is
+/// (x0 + wx·px_per_m, y0 − wy·px_per_m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Frame {
+    pub px_per_m: f64,
+    pub x0: f64,
+    pub y0: f64,
+}
+
+impl Frame {
+    pub fn to_px(&self, wx: f64, wy: f64) -> (f32, f32) {
+        ((self.x0 + wx * self.px_per_m) as f32, (self.y0 - wy * self.px_per_m) as f32)
+    }
+}
+
+/// The plan and what it shows.
+pub struct Plan {
+    pub pixmap: Pixmap,
+    pub frame: Frame,
+    /// The false colour's top, lux (the colour of E is falsecolour(E / top)).
+    pub top_lx: f64,
+    /// The isolux levels drawn, lux.
+    pub levels: Vec<f64>,
+}
+
+/// The illuminance at world (x, y) from the room grid of `wp` (nx × ny points, rows of constant y,
+/// x ascending): bilinear between the four grid points around it, the nearest row or column beyond
+/// the outer ones.
+pub fn interpolate(wp: &WorkPlane, x: f64, y: f64) -> f64 {
+    let (nx, ny) = (wp.nx.max(1), wp.ny.max(1));
+    if wp.points.len() < nx * ny || wp.points.is_empty() {
+        return 0.0;
+    }
+    let px = |i: usize| wp.points[i].0.x;
+    let py = |j: usize| wp.points[j * nx].0.y;
+    // (index of the cell's first point, weight of the second) along one axis
+    let along = |v: f64, n: usize, at: &dyn Fn(usize) -> f64| -> (usize, f64) {
+        if n == 1 || v <= at(0) {
+            return (0, 0.0);
+        }
+        if v >= at(n - 1) {
+            return (n - 2, 1.0);
+        }
+        let mut i = 0;
+        while i + 2 < n && at(i + 1) <= v {
+            i += 1;
+        }
+        let (a, b) = (at(i), at(i + 1));
+        (i, if b > a { (v - a) / (b - a) } else { 0.0 })
+    };
+    let (i, fx) = along(x, nx, &px);
+    let (j, fy) = along(y, ny, &py);
+    let e = |i: usize, j: usize| wp.points[j.min(ny - 1) * nx + i.min(nx - 1)].1;
+    let (i1, j1) = ((i + 1).min(nx - 1), (j + 1).min(ny - 1));
+    let bottom = e(i, j) * (1.0 - fx) + e(i1, j) * fx;
+    let top = e(i, j1) * (1.0 - fx) + e(i1, j1) * fx;
+    bottom * (1.0 - fy) + top * fy
+}
+
+/// Draws the plan of `wp` (a room grid of [`crate::cli::grid::compute`]) in `scene`, `width` pixels
+/// wide; `heading` names the plane and the method (the title's first line).
+pub fn draw(scene: &Scene, wp: &WorkPlane, heading: &str, width: u32) -> Result<Plan, String> {
+    let size = scene.room.size;
+    let text = 2u32;
+    let th = font::text_height(text) as f32;
+    let title_h = 2.0 * th + 18.0;
+    // the scale bar (render's) sits in the band under the plan
+    let bar_h = 56.0f32;
+    // the room's width across the image, unless that makes it taller than MAX_HEIGHT
+    let (m, title_h, bar_h) = (MARGIN as f64, title_h as f64, bar_h as f64);
+    let px_per_m = ((width as f64 - 2.0 * m) / size.x).min((MAX_HEIGHT as f64 - title_h - bar_h - m) / size.y).max(1.0);
+    let plan_h = size.y * px_per_m;
+    let height = (title_h + plan_h + bar_h + m).ceil();
+    if !(height.is_finite() && height <= 16384.0) {
+        return Err(format!("the plan would be {height} pixels high (the room is {} × {} m)", size.x, size.y));
+    }
+    let mut pm = Pixmap::new(width, height as u32).ok_or_else(|| format!("cannot make a {width} × {height} image"))?;
+    pm.fill(Color::from_rgba8(24, 24, 28, 255));
+    let frame = Frame { px_per_m, x0: m, y0: title_h + plan_h };
+    let top = colormap::nice_ceil(wp.e_max_lx.max(1e-9));
+    // the false colour, per pixel of the room
+    let (w, _) = (pm.width() as usize, pm.height() as usize);
+    let (fx0, fy1) = frame.to_px(0.0, 0.0);
+    let (fx1, fy0) = frame.to_px(size.x, size.y);
+    let (ix0, ix1, iy0, iy1) = (fx0.round() as usize, (fx1.round() as usize).min(w), fy0.round().max(0.0) as usize, (fy1.round() as usize).min(pm.height() as usize));
+    {
+        let data = pm.data_mut();
+        for py in iy0..iy1 {
+            for px in ix0..ix1 {
+                let wx = (px as f64 + 0.5 - frame.x0) / px_per_m;
+                let wy = (frame.y0 - (py as f64 + 0.5)) / px_per_m;
+                let c = colormap::falsecolour((interpolate(wp, wx, wy) / top) as f32);
+                let k = 4 * (py * w + px);
+                data[k] = (c[0] * 255.0).round() as u8;
+                data[k + 1] = (c[1] * 255.0).round() as u8;
+                data[k + 2] = (c[2] * 255.0).round() as u8;
+                data[k + 3] = 255;
+            }
+        }
+    }
+    let stroke_path = |pm: &mut Pixmap, pts: &[(f32, f32)], close: bool, colour: Color, width: f32| {
+        let mut pb = PathBuilder::new();
+        for (k, (x, y)) in pts.iter().enumerate() {
+            if k == 0 { pb.move_to(*x, *y) } else { pb.line_to(*x, *y) }
+        }
+        if close {
+            pb.close();
+        }
+        if let Some(path) = pb.finish() {
+            let mut paint = Paint::default();
+            paint.set_color(colour);
+            paint.anti_alias = true;
+            pm.stroke_path(&path, &paint, &Stroke { width, ..Stroke::default() }, Transform::identity(), None);
+        }
+    };
+    // boxes, grey
+    for b in &scene.boxes {
+        let c = [frame.to_px(b.min.x, b.min.y), frame.to_px(b.max.x, b.min.y), frame.to_px(b.max.x, b.max.y), frame.to_px(b.min.x, b.max.y)];
+        stroke_path(&mut pm, &c, true, Color::from_rgba8(90, 90, 90, 255), 1.5);
+    }
+    // isolux lines, black, and their labels
+    let samples: Vec<(f64, f64, f64)> = wp.points.iter().map(|(p, e)| (p.x, p.y, *e)).collect();
+    let levels = isolux_levels(wp.e_min_lx, wp.e_max_lx, LINES);
+    let lines = isolux(&samples, &levels);
+    for (_, segs) in &lines {
+        for s in segs {
+            stroke_path(&mut pm, &[frame.to_px(s[0], s[1]), frame.to_px(s[2], s[3])], false, Color::BLACK, 1.5);
+        }
+    }
+    // luminaires: the luminous polygon straight down, white, with its index
+    for (i, l) in scene.luminaires.iter().enumerate() {
+        let poly: Vec<(f32, f32)> = l.luminaire.polygon.iter().map(|v| frame.to_px(v.x, v.y)).collect();
+        stroke_path(&mut pm, &poly, true, Color::WHITE, 1.5);
+        let (cx, cy) = frame.to_px(l.luminaire.position.x, l.luminaire.position.y);
+        let label = format!("{i}");
+        let lw = font::text_width(&label, 1) as f32;
+        label_box(&mut pm, &label, cx - lw / 2.0, cy - 3.5, Color::WHITE);
+    }
+    // one label a line, where it fits: at the midpoint of the segment farthest inside the room that
+    // overlaps no label placed before
+    let mut placed: Vec<(f32, f32, f32, f32)> = Vec::new();
+    for (level, segs) in &lines {
+        let label = super::render::significant(*level);
+        let (lw, lh) = (font::text_width(&label, 1) as f32 + 4.0, font::text_height(1) as f32 + 4.0);
+        let mut cands: Vec<(f64, f32, f32)> = segs
+            .iter()
+            .map(|s| {
+                let (mx, my) = (0.5 * (s[0] + s[2]), 0.5 * (s[1] + s[3]));
+                let inside = mx.min(size.x - mx).min(my).min(size.y - my);
+                let (px, py) = frame.to_px(mx, my);
+                (inside, px, py)
+            })
+            .collect();
+        cands.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (_, px, py) in cands {
+            let r = (px - lw / 2.0, py - lh / 2.0, lw, lh);
+            if placed.iter().all(|q| r.0 + r.2 < q.0 || q.0 + q.2 < r.0 || r.1 + r.3 < q.1 || q.1 + q.3 < r.1) {
+                label_box(&mut pm, &label, r.0 + 2.0, r.1 + 2.0, Color::WHITE);
+                placed.push(r);
+                break;
+            }
+        }
+    }
+    // the room's walls
+    let walls = [frame.to_px(0.0, 0.0), frame.to_px(size.x, 0.0), frame.to_px(size.x, size.y), frame.to_px(0.0, size.y)];
+    stroke_path(&mut pm, &walls, true, Color::from_rgba8(230, 230, 230, 255), 2.0);
+    // the title
+    let summary = format!(
+        "EAVG {} LX  EMIN {} LX  EMAX {} LX  U0 {:.2}",
+        super::render::significant(wp.e_avg_lx),
+        super::render::significant(wp.e_min_lx),
+        super::render::significant(wp.e_max_lx),
+        wp.u0
+    );
+    font::draw_text(&mut pm, heading, MARGIN, 8.0, text, Color::WHITE);
+    font::draw_text(&mut pm, &summary, MARGIN, 12.0 + th, text, Color::WHITE);
+    super::render::draw_scale_bar(&mut pm, top, false, 0.0, "LX");
+    Ok(Plan { pixmap: pm, frame, top_lx: top, levels })
+}
+
+/// `text` at (x, y) (top-left, font scale 1) on a black box 2 pixels larger on each side.
+fn label_box(pm: &mut Pixmap, text: &str, x: f32, y: f32, colour: Color) {
+    let (w, h) = (font::text_width(text, 1) as f32, font::text_height(1) as f32);
+    let mut paint = Paint::default();
+    paint.set_color(Color::from_rgba8(0, 0, 0, 200));
+    if let Some(r) = Rect::from_xywh(x - 2.0, y - 2.0, w + 4.0, h + 4.0) {
+        pm.fill_rect(r, &paint, Transform::identity(), None);
+    }
+    font::draw_text(pm, text, x, y, 1, colour);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    /// Bilinear between the grid points, constant beyond the outer ones; exact at the points.
+    #[test]
+    fn interpolation_between_the_grid_points() {
+        // E = 100 x + 10 y at x = 0.5, 1.5, 2.5 and y = 0.5, 1.5
+        let mut points = Vec::new();
+        for y in [0.5, 1.5] {
+            for x in [0.5, 1.5, 2.5] {
+                points.push((DVec3::new(x, y, 0.75), 100.0 * x + 10.0 * y));
+            }
+        }
+        let wp = WorkPlane { points, e_avg_lx: 0.0, e_min_lx: 0.0, e_max_lx: 0.0, u0: 0.0, nx: 3, ny: 2 };
+        for (x, y) in [(0.5, 0.5), (1.5, 1.5), (2.5, 0.5), (1.0, 1.0), (2.2, 0.7)] {
+            assert!((interpolate(&wp, x, y) - (100.0 * x + 10.0 * y)).abs() < 1e-9, "({x}, {y})");
+        }
+        // beyond the outer points: the edge's values
+        assert!((interpolate(&wp, 0.0, 0.0) - 55.0).abs() < 1e-9);
+        assert!((interpolate(&wp, 3.0, 2.0) - 265.0).abs() < 1e-9);
+        assert!((interpolate(&wp, 1.0, 5.0) - (100.0 + 15.0)).abs() < 1e-9);
+    }
+}
