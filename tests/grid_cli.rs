@@ -138,7 +138,7 @@ fn grid_png_is_the_isolux_plan_of_the_csv() {
     let px_per_m = after("): ")[0];
     let corner = after("at pixel (");
     let top = after("colour scale 0 to ")[0];
-    assert!(line.contains("isolux lines at ") && !line.ends_with("at none lx"), "{line}");
+    assert!(line.contains("isolux lines at ") && line.ends_with(" lx"), "{line}");
     let img = tiny_skia::Pixmap::load_png(&png).unwrap();
     assert_eq!(img.width(), 800);
     assert!((px_per_m - (800.0 - 32.0) / 6.0).abs() < 1e-9, "{line}");

@@ -293,14 +293,14 @@ fn run_inner(args: &[String]) -> Result<(), String> {
         let f = plan.frame;
         let levels: Vec<String> = plan.levels.iter().map(|l| crate::cli::render::significant(*l)).collect();
         eprintln!(
-            "wrote {out} ({}x{}): {} px/m, the room's corner (0, 0) at pixel ({}, {}), colour scale 0 to {} lx, isolux lines at {} lx",
+            "wrote {out} ({}x{}): {} px/m, the room's corner (0, 0) at pixel ({}, {}), colour scale 0 to {} lx, {}",
             plan.pixmap.width(),
             plan.pixmap.height(),
             fmt_num(f.px_per_m),
             fmt_num(f.x0),
             fmt_num(f.y0),
             crate::cli::render::significant(plan.top_lx),
-            if levels.is_empty() { "none".to_string() } else { levels.join(", ") }
+            if levels.is_empty() { "no isolux line (the plane's illuminance is uniform)".to_string() } else { format!("isolux lines at {} lx", levels.join(", ")) }
         );
     }
     if !crate::cli::print_out(&format!("{}\n", wp.summary_json())) {
