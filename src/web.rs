@@ -975,7 +975,7 @@ impl App {
         v["values"] = json!(wp.points.iter().map(|(_, e)| *e).collect::<Vec<_>>());
         v["xy"] = json!(wp.points.iter().map(|(p, _)| [p.x, p.y]).collect::<Vec<_>>());
         let samples: Vec<(f64, f64, f64)> = wp.points.iter().map(|(p, e)| (p.x, p.y, *e)).collect();
-        let levels = crate::cli::grid::isolux_levels(wp.e_min_lx, wp.e_max_lx, 6);
+        let levels = crate::cli::grid::isolux_levels(wp.e_min_lx, wp.e_max_lx, crate::cli::grid::ISOLUX_LINES);
         v["isolux"] = json!(crate::cli::grid::isolux(&samples, &levels)
             .into_iter()
             .map(|(l, segs)| json!({ "lux": l, "segments": segs }))
@@ -1000,15 +1000,8 @@ impl App {
         v["values"] = json!(wp.points.iter().map(|(_, e)| *e).collect::<Vec<_>>());
         v["xy"] = json!(wp.points.iter().map(|(p, _)| [p.x, p.y]).collect::<Vec<_>>());
         v["z"] = json!(wp.points.iter().map(|(p, _)| p.z).collect::<Vec<_>>());
-        let levels = crate::cli::grid::isolux_levels(wp.e_min_lx, wp.e_max_lx, 6);
-        let mut lines: Vec<(f64, Vec<[f64; 4]>)> = levels.iter().map(|l| (*l, Vec::new())).collect();
-        for d in crate::cli::grid::desk_boxes(&self.scene) {
-            let inside = |p: &DVec3| p.x >= d.min.x && p.x <= d.max.x && p.y >= d.min.y && p.y <= d.max.y && p.z == d.max.z;
-            let samples: Vec<(f64, f64, f64)> = wp.points.iter().filter(|(p, _)| inside(p)).map(|(p, e)| (p.x, p.y, *e)).collect();
-            for (k, (_, segs)) in crate::cli::grid::isolux(&samples, &levels).into_iter().enumerate() {
-                lines[k].1.extend(segs);
-            }
-        }
+        let levels = crate::cli::grid::isolux_levels(wp.e_min_lx, wp.e_max_lx, crate::cli::grid::ISOLUX_LINES);
+        let lines = crate::cli::grid::desk_isolux(&self.scene, &wp, &levels);
         v["isolux"] = json!(lines.into_iter().map(|(l, segs)| json!({ "lux": l, "segments": segs })).collect::<Vec<_>>());
         Ok(v.to_string())
     }

@@ -72,6 +72,7 @@ fn grid_rejects_bad_arguments_with_one_error_naming_them() {
         (vec!["--spacing", "abc"], "--spacing"),
         (vec!["--method", "nope"], "--method"),
         (vec!["--bogus"], "unknown option"),
+        (vec!["--desks", "--height", "0.8"], "--desks: the work plane lies on each desk's top; leave out --height"),
     ] {
         let mut a = vec![office()];
         a.extend(args.iter().map(|s| s.to_string()));
@@ -168,4 +169,36 @@ fn grid_png_is_the_isolux_plan_of_the_csv() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(!out.status.success() && err.contains(want), "{args:?}: {err}");
     }
+}
+
+/// `--desks`: the work plane over the desk tops at their own heights, the same points and values as
+/// the page's desk plane (`cli::grid::compute_desk`), each one on a desk; `--png` then colours only the
+/// desks (the floor around them stays dark).
+#[test]
+fn grid_over_the_desks() {
+    let dir = std::env::temp_dir().join(format!("polylight-grid-desks-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (csv, png) = (dir.join("desks.csv"), dir.join("desks.png"));
+    let out = Command::new(bin()).arg("grid").args([&office(), "--method", "cubature", "--desks", "--csv", csv.to_str().unwrap(), "--png", png.to_str().unwrap()]).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let scene = polylight::scene::Scene::load(std::path::Path::new(&office())).unwrap();
+    let want = polylight::cli::grid::compute_desk(&scene, polylight::shading::Method::Cubature, polylight::cli::grid::DEFAULT_SPACING_M).unwrap();
+    assert_eq!(v["points"].as_u64().unwrap() as usize, want.points.len());
+    assert!((v["e_avg_lx"].as_f64().unwrap() - want.e_avg_lx).abs() <= 1e-9 * want.e_avg_lx, "{v}");
+    let desks = polylight::cli::grid::desk_boxes(&scene);
+    assert!(!desks.is_empty());
+    let rows: Vec<Vec<f64>> = std::fs::read_to_string(&csv).unwrap().lines().skip(1).map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), want.points.len());
+    for r in &rows {
+        assert!(desks.iter().any(|d| r[0] >= d.min.x && r[0] <= d.max.x && r[1] >= d.min.y && r[1] <= d.max.y && (r[2] - d.max.z).abs() < 1e-9), "{r:?} on no desk top");
+    }
+    // the picture: bright colours on the desks, the floor's dark grey around them
+    let img = tiny_skia::Pixmap::load_png(&png).unwrap();
+    let grey = img.pixels().iter().filter(|p| (p.red(), p.green(), p.blue()) == (48, 48, 52)).count();
+    assert!(grey * 2 > (img.width() * img.height()) as usize / 2, "{grey} floor pixels");
+    let per = polylight::cli::grid::per_desk(&scene, &want);
+    assert_eq!(per.len(), desks.len());
+    assert_eq!(per.iter().map(|(_, w)| w.points.len()).sum::<usize>(), want.points.len());
+    assert!(per.iter().all(|(_, w)| w.nx * w.ny == w.points.len()));
 }

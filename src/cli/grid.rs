@@ -1,5 +1,7 @@
-//! `polylight grid SCENE.json [--method M] [--height H] [--spacing S] [--csv OUT] [--png OUT.png [--png-width W]]`
-//! (issue 5, item 2): the work plane as lighting designers check a room (EN 12464-1 style). Prints
+//! `polylight grid SCENE.json [--method M] [--height H | --desks] [--spacing S] [--csv OUT] [--png OUT.png [--png-width W]]`
+//! (issue 5, item 2): the work plane as lighting designers check a room (EN 12464-1 style) — over the
+//! room at height H, or with `--desks` over the desk tops at their own heights ([`compute_desk`], the
+//! page's *desks*). Prints
 //! `{"e_avg_lx", "e_min_lx", "e_max_lx", "u0", "points"}` and writes a CSV `x_m,y_m,z_m,illuminance_lx`;
 //! `--png` the isolux plan of the same points (src/cli/plan.rs), W pixels wide (default 800).
 //!
@@ -210,6 +212,39 @@ pub fn compute_desk(scene: &Scene, method: Method, spacing: f64) -> Result<WorkP
     Ok(summarise(points, n, 1))
 }
 
+/// The number of isolux lines the work plane's levels aim at ([`isolux_levels`]), on the page and in
+/// `grid --png`.
+pub const ISOLUX_LINES: usize = 6;
+
+/// The desk work plane of [`compute_desk`] split per desk: each desk with its own points, a grid of
+/// nx × ny (rows of constant y, x ascending, as laid out) and its own Eavg, Emin, Emax and U0.
+pub fn per_desk(scene: &Scene, wp: &WorkPlane) -> Vec<(crate::scene::SceneBox, WorkPlane)> {
+    desk_boxes(scene)
+        .into_iter()
+        .filter_map(|d| {
+            let inside = |p: &DVec3| p.x >= d.min.x && p.x <= d.max.x && p.y >= d.min.y && p.y <= d.max.y && p.z == d.max.z;
+            let pts: Vec<(DVec3, f64)> = wp.points.iter().filter(|(p, _)| inside(p)).copied().collect();
+            let first_y = pts.first()?.0.y;
+            let nx = pts.iter().take_while(|(p, _)| p.y == first_y).count().max(1);
+            let ny = pts.len() / nx;
+            Some((d, summarise(pts, nx, ny)))
+        })
+        .collect()
+}
+
+/// Isolux lines of the desk work plane at `levels`: each desk's own points contoured apart (no line
+/// runs from one desk to another), the segments of every desk per level.
+pub fn desk_isolux(scene: &Scene, wp: &WorkPlane, levels: &[f64]) -> Vec<(f64, Vec<[f64; 4]>)> {
+    let mut lines: Vec<(f64, Vec<[f64; 4]>)> = levels.iter().map(|l| (*l, Vec::new())).collect();
+    for (_, dw) in per_desk(scene, wp) {
+        let samples: Vec<(f64, f64, f64)> = dw.points.iter().map(|(p, e)| (p.x, p.y, *e)).collect();
+        for (k, (_, segs)) in isolux(&samples, levels).into_iter().enumerate() {
+            lines[k].1.extend(segs);
+        }
+    }
+    lines
+}
+
 /// Eavg, Emin, Emax and U0 of a set of points (at least one).
 fn summarise(points: Vec<(DVec3, f64)>, nx: usize, ny: usize) -> WorkPlane {
     let n = points.len() as f64;
@@ -221,7 +256,7 @@ fn summarise(points: Vec<(DVec3, f64)>, nx: usize, ny: usize) -> WorkPlane {
 }
 
 #[cfg(not(target_arch = "wasm32"))]
-const USAGE: &str = "usage: polylight grid SCENE.json [--method M] [--height H] [--spacing S] [--csv OUT] [--png OUT.png [--png-width W]]";
+const USAGE: &str = "usage: polylight grid SCENE.json [--method M] [--height H | --desks] [--spacing S] [--csv OUT] [--png OUT.png [--png-width W]]";
 
 /// Runs the subcommand; returns the process exit code.
 #[cfg(not(target_arch = "wasm32"))]
@@ -244,6 +279,7 @@ fn run_inner(args: &[String]) -> Result<(), String> {
     let mut scene_path = None;
     let (mut method, mut height, mut spacing, mut csv) = (None, DEFAULT_HEIGHT_M, DEFAULT_SPACING_M, None);
     let (mut png, mut png_width): (Option<String>, Option<u32>) = (None, None);
+    let (mut desks, mut height_given) = (false, false);
     let mut i = 0;
     while i < args.len() {
         let flag = args[i].as_str();
@@ -256,7 +292,11 @@ fn run_inner(args: &[String]) -> Result<(), String> {
         };
         match flag {
             "--method" => method = Some(Method::parse(&val()?).map_err(|e| format!("--method: {e}"))?),
-            "--height" => height = num(val()?)?,
+            "--height" => {
+                height = num(val()?)?;
+                height_given = true;
+            }
+            "--desks" => desks = true,
             "--spacing" => spacing = num(val()?)?,
             "--csv" => csv = Some(val()?),
             "--png" => png = Some(val()?),
@@ -279,16 +319,19 @@ fn run_inner(args: &[String]) -> Result<(), String> {
     if png_width.is_some() && png.is_none() {
         return Err("--png-width: give --png OUT.png too".into());
     }
+    if desks && height_given {
+        return Err("--desks: the work plane lies on each desk's top; leave out --height".into());
+    }
     let scene = Scene::load(std::path::Path::new(&scene_path))?;
     crate::cli::print_placement_warnings(&scene);
     let method = method.unwrap_or(scene.method);
-    let wp = compute(&scene, method, height, spacing)?;
+    let wp = if desks { compute_desk(&scene, method, spacing)? } else { compute(&scene, method, height, spacing)? };
     if let Some(out) = csv {
         std::fs::write(&out, wp.csv()).map_err(|e| format!("{out}: cannot write: {e}"))?;
     }
     if let Some(out) = png {
-        let heading = format!("WORK PLANE AT {} M, {}", fmt_num(height), method.label());
-        let plan = crate::cli::plan::draw(&scene, &wp, &heading, png_width.unwrap_or(crate::cli::plan::DEFAULT_WIDTH))?;
+        let heading = if desks { format!("DESK TOPS, {}", method.label()) } else { format!("WORK PLANE AT {} M, {}", fmt_num(height), method.label()) };
+        let plan = crate::cli::plan::draw(&scene, &wp, &heading, png_width.unwrap_or(crate::cli::plan::DEFAULT_WIDTH), desks)?;
         plan.pixmap.save_png(&out).map_err(|e| format!("{out}: cannot write: {e}"))?;
         let f = plan.frame;
         let levels: Vec<String> = plan.levels.iter().map(|l| crate::cli::render::significant(*l)).collect();

@@ -6,11 +6,13 @@
 //! each labelled with its lux once, the boxes (desks, cabinets) as grey outlines, each luminaire's
 //! luminous polygon projected straight down as a white outline with its index, and a title with
 //! the plane's height, the method, Eavg, Emin, Emax and U0 — the picture a lighting report shows
-//! beside the numbers.
-use crate::cli::grid::{WorkPlane, isolux, isolux_levels};
+//! beside the numbers. With `--desks` the same over the desk tops (the task areas), each desk from its
+//! own grid.
+use crate::cli::grid::{ISOLUX_LINES, WorkPlane, desk_isolux, isolux, isolux_levels, per_desk};
 use crate::gpu::colormap;
 use crate::raster::font;
 use crate::scene::Scene;
+use glam::DVec3;
 use tiny_skia::{Color, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
 /// Width of the image when `--png-width` is not given, pixels.
@@ -19,8 +21,6 @@ pub const DEFAULT_WIDTH: u32 = 800;
 const MARGIN: f32 = 16.0;
 /// The tallest plan, pixels: a long room is drawn smaller instead.
 pub const MAX_HEIGHT: u32 = 4096;
-/// Isolux lines, as on the page.
-pub const LINES: usize = 6;
 
 /// Where the room lies in the image: pixel (x, y) of world (wx, wy) is
 /// (x0 + wx·px_per_m, y0 − wy·px_per_m).
@@ -81,9 +81,11 @@ pub fn interpolate(wp: &WorkPlane, x: f64, y: f64) -> f64 {
     bottom * (1.0 - fy) + top * fy
 }
 
-/// Draws the plan of `wp` (a room grid of [`crate::cli::grid::compute`]) in `scene`, `width` pixels
-/// wide; `heading` names the plane and the method (the title's first line).
-pub fn draw(scene: &Scene, wp: &WorkPlane, heading: &str, width: u32) -> Result<Plan, String> {
+/// Draws the plan of `wp` in `scene`, `width` pixels wide: a room grid of [`crate::cli::grid::compute`],
+/// or with `desks` the desk grid of [`crate::cli::grid::compute_desk`] (the colour and the lines on
+/// each desk from its own points, the floor around them dark); `heading` names the plane and the
+/// method (the title's first line).
+pub fn draw(scene: &Scene, wp: &WorkPlane, heading: &str, width: u32, desks: bool) -> Result<Plan, String> {
     let size = scene.room.size;
     let text = 2u32;
     let th = font::text_height(text) as f32;
@@ -107,14 +109,24 @@ pub fn draw(scene: &Scene, wp: &WorkPlane, heading: &str, width: u32) -> Result<
     let (fx0, fy1) = frame.to_px(0.0, 0.0);
     let (fx1, fy0) = frame.to_px(size.x, size.y);
     let (ix0, ix1, iy0, iy1) = (fx0.round() as usize, (fx1.round() as usize).min(w), fy0.round().max(0.0) as usize, (fy1.round() as usize).min(pm.height() as usize));
+    // the grids the colour comes from: the room's, or each desk's over its own rectangle
+    let fields: Vec<((DVec3, DVec3), WorkPlane)> = if desks {
+        per_desk(scene, wp).into_iter().map(|(b, w)| ((b.min, b.max), w)).collect()
+    } else {
+        vec![((DVec3::ZERO, size), wp.clone())]
+    };
     {
         let data = pm.data_mut();
         for py in iy0..iy1 {
             for px in ix0..ix1 {
                 let wx = (px as f64 + 0.5 - frame.x0) / px_per_m;
                 let wy = (frame.y0 - (py as f64 + 0.5)) / px_per_m;
-                let c = colormap::falsecolour((interpolate(wp, wx, wy) / top) as f32);
                 let k = 4 * (py * w + px);
+                let Some((_, f)) = fields.iter().find(|((lo, hi), _)| wx >= lo.x && wx <= hi.x && wy >= lo.y && wy <= hi.y) else {
+                    data[k..k + 4].copy_from_slice(&[48, 48, 52, 255]);
+                    continue;
+                };
+                let c = colormap::falsecolour((interpolate(f, wx, wy) / top) as f32);
                 data[k] = (c[0] * 255.0).round() as u8;
                 data[k + 1] = (c[1] * 255.0).round() as u8;
                 data[k + 2] = (c[2] * 255.0).round() as u8;
@@ -144,8 +156,8 @@ pub fn draw(scene: &Scene, wp: &WorkPlane, heading: &str, width: u32) -> Result<
     }
     // isolux lines, black, and their labels
     let samples: Vec<(f64, f64, f64)> = wp.points.iter().map(|(p, e)| (p.x, p.y, *e)).collect();
-    let levels = isolux_levels(wp.e_min_lx, wp.e_max_lx, LINES);
-    let lines = isolux(&samples, &levels);
+    let levels = isolux_levels(wp.e_min_lx, wp.e_max_lx, ISOLUX_LINES);
+    let lines = if desks { desk_isolux(scene, wp, &levels) } else { isolux(&samples, &levels) };
     for (_, segs) in &lines {
         for s in segs {
             stroke_path(&mut pm, &[frame.to_px(s[0], s[1]), frame.to_px(s[2], s[3])], false, Color::BLACK, 1.5);
@@ -216,7 +228,6 @@ fn label_box(pm: &mut Pixmap, text: &str, x: f32, y: f32, colour: Color) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use glam::DVec3;
 
     /// Bilinear between the grid points, constant beyond the outer ones; exact at the points.
     #[test]
