@@ -167,7 +167,6 @@ fn run_inner(args: &[String]) -> Result<(), String> {
             let (gp, _) = pollster::block_on(r.read_gbuffer())?;
             let spec = pollster::block_on(r.read_specular())?;
             params.lux_scale = scale_top((0..e.len()).filter(|&i| gp[i][3] >= 0.0).map(|i| gp[i][3] * e[i].max(0.0) / std::f32::consts::PI + spec[i].max(0.0)));
-
             bar = Some((params.lux_scale as f64, false));
             unit = "CD/M2";
         }
