@@ -94,7 +94,10 @@ pub fn draw(scene: &Scene, wp: &WorkPlane, heading: &str, width: u32, desks: boo
     let bar_h = 56.0f32;
     // the room's width across the image, unless that makes it taller than MAX_HEIGHT
     let (m, title_h, bar_h) = (MARGIN as f64, title_h as f64, bar_h as f64);
-    let px_per_m = ((width as f64 - 2.0 * m) / size.x).min((MAX_HEIGHT as f64 - title_h - bar_h - m) / size.y).max(1.0);
+    let px_per_m = ((width as f64 - 2.0 * m) / size.x).min((MAX_HEIGHT as f64 - title_h - bar_h - m) / size.y);
+    if !(px_per_m > 0.0 && px_per_m.is_finite()) {
+        return Err(format!("the room ({} × {} m) does not fit a {width}-pixel plan", size.x, size.y));
+    }
     let plan_h = size.y * px_per_m;
     let height = (title_h + plan_h + bar_h + m).ceil();
     if !(height.is_finite() && height <= 16384.0) {
@@ -247,5 +250,21 @@ mod tests {
         assert!((interpolate(&wp, 0.0, 0.0) - 55.0).abs() < 1e-9);
         assert!((interpolate(&wp, 3.0, 2.0) - 265.0).abs() < 1e-9);
         assert!((interpolate(&wp, 1.0, 5.0) - (100.0 + 15.0)).abs() < 1e-9);
+    }
+
+    /// Any room fits the image: a 1 km hall below a metre a pixel, a long corridor within the
+    /// height limit, the office across the width.
+    #[test]
+    fn every_room_fits_the_picture() {
+        for (sx, sy) in [(1000.0f64, 800.0f64), (3.0, 300.0), (6.0, 4.0), (0.5, 0.5)] {
+            let json = format!(r#"{{"room": {{"size": [{sx}, {sy}, 3]}}}}"#);
+            let scene = Scene::from_json(&json, &mut |p: &str| Err(format!("{p}: no file"))).unwrap();
+            let wp = crate::cli::grid::compute(&scene, crate::shading::Method::Point, 0.75, sx.max(sy) / 20.0).unwrap();
+            let plan = draw(&scene, &wp, "T", 800, false).unwrap();
+            let (x1, y1) = plan.frame.to_px(sx, sy);
+            let (x0, y0) = plan.frame.to_px(0.0, 0.0);
+            assert!(x0 >= 0.0 && x1 <= 800.0 && y1 >= 0.0 && y0 <= plan.pixmap.height() as f32, "{sx} × {sy}: {:?}", plan.frame);
+            assert!(plan.pixmap.width() == 800 && plan.pixmap.height() <= MAX_HEIGHT, "{sx} × {sy}");
+        }
     }
 }
