@@ -113,11 +113,9 @@ pub fn draw(scene: &Scene, wp: &WorkPlane, heading: &str, width: u32, desks: boo
     let (fx1, fy0) = frame.to_px(size.x, size.y);
     let (ix0, ix1, iy0, iy1) = (fx0.round() as usize, (fx1.round() as usize).min(w), fy0.round().max(0.0) as usize, (fy1.round() as usize).min(pm.height() as usize));
     // the grids the colour comes from: the room's, or each desk's over its own rectangle
-    let fields: Vec<((DVec3, DVec3), WorkPlane)> = if desks {
-        per_desk(scene, wp).into_iter().map(|(b, w)| ((b.min, b.max), w)).collect()
-    } else {
-        vec![((DVec3::ZERO, size), wp.clone())]
-    };
+    let desk_planes = if desks { per_desk(scene, wp) } else { Vec::new() };
+    let fields: Vec<((DVec3, DVec3), &WorkPlane)> =
+        if desks { desk_planes.iter().map(|(b, w)| ((b.min, b.max), w)).collect() } else { vec![((DVec3::ZERO, size), wp)] };
     {
         let data = pm.data_mut();
         for py in iy0..iy1 {
@@ -158,9 +156,12 @@ pub fn draw(scene: &Scene, wp: &WorkPlane, heading: &str, width: u32, desks: boo
         stroke_path(&mut pm, &c, true, Color::from_rgba8(90, 90, 90, 255), 1.5);
     }
     // isolux lines, black, and their labels
-    let samples: Vec<(f64, f64, f64)> = wp.points.iter().map(|(p, e)| (p.x, p.y, *e)).collect();
     let levels = isolux_levels(wp.e_min_lx, wp.e_max_lx, ISOLUX_LINES);
-    let lines = if desks { desk_isolux(scene, wp, &levels) } else { isolux(&samples, &levels) };
+    let lines = if desks {
+        desk_isolux(scene, wp, &levels)
+    } else {
+        isolux(&wp.points.iter().map(|(p, e)| (p.x, p.y, *e)).collect::<Vec<_>>(), &levels)
+    };
     for (_, segs) in &lines {
         for s in segs {
             stroke_path(&mut pm, &[frame.to_px(s[0], s[1]), frame.to_px(s[2], s[3])], false, Color::BLACK, 1.5);
