@@ -1098,7 +1098,7 @@ impl App {
             "luminance" => View::Luminance,
             _ => View::Shaded,
         };
-        let log = self.log_scale && matches!(view, View::Illuminance | View::Luminance);
+        let log = self.log_scale && view.has_false_colour();
         let linear_top = if view == View::Luminance { self.luminance_scale() } else { self.lux_scale() };
         let (top, decades) = if log { colormap::log_scale(view == View::Luminance, linear_top) } else { (linear_top, 0.0) };
         let p = DisplayParams {
@@ -1108,7 +1108,7 @@ impl App {
             diff_scale: self.diff_scale,
             diff_floor_lux: (1e-3 * self.auto_lux_scale()).max(1e-6),
             log_decades: decades,
-            contours: self.contours && matches!(view, View::Illuminance | View::Luminance),
+            contours: self.contours && view.has_false_colour(),
         };
         let split_px = if self.view == "split" { (self.split * self.gpu.config.width as f32).max(1.0) } else { 0.0 };
         (p, split_px)

@@ -4,6 +4,7 @@
 //! regions where a method fails shaded.
 use super::sweeps::Curve;
 use crate::raster::font::{draw_text, text_height, text_width};
+use crate::raster::polyline;
 use tiny_skia::{Color, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
 
 /// A distinct colour per method index.
@@ -40,21 +41,6 @@ fn paint(c: Color) -> Paint<'static> {
 fn rect(pm: &mut Pixmap, x: f32, y: f32, w: f32, h: f32, c: Color) {
     if let Some(r) = Rect::from_xywh(x, y, w.max(0.5), h.max(0.5)) {
         pm.fill_rect(r, &paint(c), Transform::identity(), None);
-    }
-}
-
-fn line(pm: &mut Pixmap, pts: &[(f32, f32)], c: Color, width: f32) {
-    if pts.len() < 2 {
-        return;
-    }
-    let mut pb = PathBuilder::new();
-    pb.move_to(pts[0].0, pts[0].1);
-    for p in &pts[1..] {
-        pb.line_to(p.0, p.1);
-    }
-    if let Some(path) = pb.finish() {
-        let st = Stroke { width, ..Default::default() };
-        pm.stroke_path(&path, &paint(c), &st, Transform::identity(), None);
     }
 }
 
@@ -112,17 +98,17 @@ impl Frame {
         };
         for t in ticks(self.xr, self.xlog) {
             let x = self.tx(t);
-            line(pm, &[(x, self.y0), (x, self.y0 + self.h)], grid_colour(), 1.0);
+            polyline(pm, &[(x, self.y0), (x, self.y0 + self.h)], grid_colour(), 1.0);
             let l = fmt_tick(t);
             draw_text(pm, &l, x - text_width(&l, s) as f32 / 2.0, self.y0 + self.h + 4.0, s, DARK);
         }
         for t in ticks(self.yr, self.ylog) {
             let y = self.ty(t);
-            line(pm, &[(self.x0, y), (self.x0 + self.w, y)], grid_colour(), 1.0);
+            polyline(pm, &[(self.x0, y), (self.x0 + self.w, y)], grid_colour(), 1.0);
             let l = fmt_tick(t);
             draw_text(pm, &l, self.x0 - text_width(&l, s) as f32 - 4.0, y - text_height(s) as f32 / 2.0, s, DARK);
         }
-        line(pm, &[(self.x0, self.y0), (self.x0, self.y0 + self.h), (self.x0 + self.w, self.y0 + self.h)], DARK, 1.0);
+        polyline(pm, &[(self.x0, self.y0), (self.x0, self.y0 + self.h), (self.x0 + self.w, self.y0 + self.h)], DARK, 1.0);
         draw_text(pm, xlabel, self.x0 + self.w / 2.0 - text_width(xlabel, s) as f32 / 2.0, self.y0 + self.h + 16.0, s, DARK);
         draw_text(pm, ylabel, self.x0, self.y0 - text_height(s) as f32 - 4.0, s, DARK);
     }
@@ -184,7 +170,7 @@ pub fn error_vs_time(title: &str, xlabel: &str, ylabel: &str, methods: &[String]
         }
         stair.push((f.tx(p.0), f.ty(p.1)));
     }
-    line(&mut pm, &stair, DARK, 1.5);
+    polyline(&mut pm, &stair, DARK, 1.5);
     for p in &front {
         if let Some(path) = PathBuilder::from_circle(f.tx(p.0), f.ty(p.1), 6.0) {
             pm.stroke_path(&path, &paint(DARK), &Stroke { width: 1.2, ..Default::default() }, Transform::identity(), None);
@@ -197,7 +183,7 @@ pub fn error_vs_time(title: &str, xlabel: &str, ylabel: &str, methods: &[String]
         draw_text(&mut pm, m, 710.0, y, 1, DARK);
         y += 14.0;
     }
-    line(&mut pm, &[(694.0, y + 4.0), (706.0, y + 4.0)], DARK, 1.5);
+    polyline(&mut pm, &[(694.0, y + 4.0), (706.0, y + 4.0)], DARK, 1.5);
     draw_text(&mut pm, "PARETO FRONT", 710.0, y, 1, DARK);
     Some(pm)
 }
@@ -318,19 +304,19 @@ pub fn sweep_panels(title: &str, xlabel: &str, xlog: bool, methods: &[String], c
                 rect(&mut pm, f.tx(xa), y0, f.tx(xb) - f.tx(xa), ph, col);
             }
         }
-        line(&mut pm, &[(x0, f.ty(0.1)), (x0 + pw, f.ty(0.1))], Color::from_rgba8(200, 0, 0, 255), 1.0);
-        line(&mut pm, &[(x0, f.ty(0.01)), (x0 + pw, f.ty(0.01))], Color::from_rgba8(0, 140, 0, 255), 1.0);
+        polyline(&mut pm, &[(x0, f.ty(0.1)), (x0 + pw, f.ty(0.1))], Color::from_rgba8(200, 0, 0, 255), 1.0);
+        polyline(&mut pm, &[(x0, f.ty(0.01)), (x0 + pw, f.ty(0.01))], Color::from_rgba8(0, 140, 0, 255), 1.0);
         for c in &cs {
             let li = lums.iter().position(|l| *l == c.luminaire).unwrap_or(0);
             let pts: Vec<(f32, f32)> = c.x.iter().zip(&c.rel).map(|(x, r)| (f.tx(*x), f.ty(if r.is_finite() { r.max(1e-5) } else { 10.0 }))).collect();
-            line(&mut pm, &pts, method_colour(li), 1.2);
+            polyline(&mut pm, &pts, method_colour(li), 1.2);
         }
     }
     // legend of luminaires
     let mut x = 20.0;
     let y = h as f32 - 16.0;
     for (i, l) in lums.iter().enumerate() {
-        line(&mut pm, &[(x, y + 3.0), (x + 12.0, y + 3.0)], method_colour(i), 2.0);
+        polyline(&mut pm, &[(x, y + 3.0), (x + 12.0, y + 3.0)], method_colour(i), 2.0);
         draw_text(&mut pm, l, x + 16.0, y, 1, DARK);
         x += 24.0 + text_width(l, 1) as f32;
     }

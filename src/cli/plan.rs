@@ -10,10 +10,10 @@
 //! own grid.
 use crate::cli::grid::{ISOLUX_LINES, WorkPlane, desk_isolux, isolux, isolux_levels, per_desk};
 use crate::gpu::colormap;
-use crate::raster::font;
+use crate::raster::{font, outline, polyline};
 use crate::scene::Scene;
 use glam::DVec3;
-use tiny_skia::{Color, Paint, PathBuilder, Pixmap, Rect, Stroke, Transform};
+use tiny_skia::{Color, Paint, Pixmap, Rect, Transform};
 
 /// Width of the image when `--png-width` is not given, pixels.
 pub const DEFAULT_WIDTH: u32 = 800;
@@ -135,25 +135,10 @@ pub fn draw(scene: &Scene, wp: &WorkPlane, heading: &str, width: u32, desks: boo
             }
         }
     }
-    let stroke_path = |pm: &mut Pixmap, pts: &[(f32, f32)], close: bool, colour: Color, width: f32| {
-        let mut pb = PathBuilder::new();
-        for (k, (x, y)) in pts.iter().enumerate() {
-            if k == 0 { pb.move_to(*x, *y) } else { pb.line_to(*x, *y) }
-        }
-        if close {
-            pb.close();
-        }
-        if let Some(path) = pb.finish() {
-            let mut paint = Paint::default();
-            paint.set_color(colour);
-            paint.anti_alias = true;
-            pm.stroke_path(&path, &paint, &Stroke { width, ..Stroke::default() }, Transform::identity(), None);
-        }
-    };
     // boxes, grey
     for b in &scene.boxes {
         let c = [frame.to_px(b.min.x, b.min.y), frame.to_px(b.max.x, b.min.y), frame.to_px(b.max.x, b.max.y), frame.to_px(b.min.x, b.max.y)];
-        stroke_path(&mut pm, &c, true, Color::from_rgba8(90, 90, 90, 255), 1.5);
+        outline(&mut pm, &c, Color::from_rgba8(90, 90, 90, 255), 1.5);
     }
     // isolux lines, black, and their labels
     let levels = isolux_levels(wp.e_min_lx, wp.e_max_lx, ISOLUX_LINES);
@@ -164,13 +149,13 @@ pub fn draw(scene: &Scene, wp: &WorkPlane, heading: &str, width: u32, desks: boo
     };
     for (_, segs) in &lines {
         for s in segs {
-            stroke_path(&mut pm, &[frame.to_px(s[0], s[1]), frame.to_px(s[2], s[3])], false, Color::BLACK, 1.5);
+            polyline(&mut pm, &[frame.to_px(s[0], s[1]), frame.to_px(s[2], s[3])], Color::BLACK, 1.5);
         }
     }
     // luminaires: the luminous polygon straight down, white, with its index
     for (i, l) in scene.luminaires.iter().enumerate() {
         let poly: Vec<(f32, f32)> = l.luminaire.polygon.iter().map(|v| frame.to_px(v.x, v.y)).collect();
-        stroke_path(&mut pm, &poly, true, Color::WHITE, 1.5);
+        outline(&mut pm, &poly, Color::WHITE, 1.5);
         let (cx, cy) = frame.to_px(l.luminaire.position.x, l.luminaire.position.y);
         let label = format!("{i}");
         let lw = font::text_width(&label, 1) as f32;
@@ -203,7 +188,7 @@ pub fn draw(scene: &Scene, wp: &WorkPlane, heading: &str, width: u32, desks: boo
     }
     // the room's walls
     let walls = [frame.to_px(0.0, 0.0), frame.to_px(size.x, 0.0), frame.to_px(size.x, size.y), frame.to_px(0.0, size.y)];
-    stroke_path(&mut pm, &walls, true, Color::from_rgba8(230, 230, 230, 255), 2.0);
+    outline(&mut pm, &walls, Color::from_rgba8(230, 230, 230, 255), 2.0);
     // the title
     let summary = format!(
         "EAVG {} LX  EMIN {} LX  EMAX {} LX  U0 {:.2}",

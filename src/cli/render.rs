@@ -84,10 +84,10 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
     }
     a.scene = scene.ok_or_else(|| format!("missing SCENE.json\n{USAGE}"))?;
     a.out = out.ok_or_else(|| format!("missing --out OUT.png\n{USAGE}"))?;
-    if a.log && !matches!(a.view, View::Illuminance | View::Luminance) {
+    if a.log && !a.view.has_false_colour() {
         return Err(format!("--scale log applies to the illuminance and luminance views (the view is {})", a.view.name()));
     }
-    if a.contours && !matches!(a.view, View::Illuminance | View::Luminance) {
+    if a.contours && !a.view.has_false_colour() {
         return Err(format!("--contours applies to the illuminance and luminance views (the view is {})", a.view.name()));
     }
     Ok(a)
@@ -202,7 +202,7 @@ fn run_inner(args: &[String]) -> Result<(), String> {
     }
     let decades = params.log_decades;
     params.contours = a.contours;
-    if matches!(a.view, View::Illuminance | View::Luminance) {
+    if a.view.has_false_colour() {
         let top = params.lux_scale as f64;
         let u = if a.view == View::Luminance { "cd/m2" } else { "lx" };
         if decades > 0.0 {

@@ -68,6 +68,12 @@ impl View {
         }
     }
 
+    /// Whether the view draws a value on a false-colour scale (illuminance, luminance): the views that
+    /// `DisplayParams::log_decades` and `DisplayParams::contours` apply to.
+    pub fn has_false_colour(&self) -> bool {
+        matches!(self, View::Illuminance | View::Luminance)
+    }
+
     pub fn parse(s: &str) -> Result<View, String> {
         match s {
             "shaded" => Ok(View::Shaded),
